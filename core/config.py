@@ -1,0 +1,206 @@
+"""The experiment file format: a pydantic ``Experiment`` built from the installed plugins.
+
+Every section named by ``type:`` is validated by the ``Config`` of the plugin of
+that name; the model is assembled from the registry so that ``legforge schema``
+shows every installed plugin's options. Unknown keys are errors everywhere.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Annotated, Any, ClassVar, Literal, Union
+
+from legforge.registry import Registry, get_registry
+from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
+
+
+class Section(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class CommandRanges(Section):
+    """Ranges of the random velocity commands, in the base frame."""
+
+    v_x_mps: tuple[float, float] = Field((-1.0, 1.0), description="Forward velocity range, m/s.")
+    v_y_mps: tuple[float, float] = Field((-0.5, 0.5), description="Lateral velocity range, m/s.")
+    w_z_rad_s: tuple[float, float] = Field((-1.0, 1.0), description="Yaw rate range, rad/s.")
+    resample_s: float = Field(
+        5.0, gt=0, description="Mean time between command resamples within an episode, s."
+    )
+
+
+class MetaConfig(Section):
+    """MAML outer loop (DESIGN.md, Learning)."""
+
+    meta_batch: int = Field(5, ge=1, description="Designs sampled per outer update (M).")
+    inner_steps: int = Field(1, ge=1, description="Inner PPO updates per design.")
+    inner_learning_rate: float = Field(5e-4, gt=0, description="Adam step of the inner updates.")
+    outer_step: float = Field(
+        1.0, gt=0, description="Outer step size beta applied to the aggregated meta-gradient."
+    )
+    first_order: bool = Field(True, description="First-order MAML (the only variant built).")
+
+
+class TrainingConfig(Section):
+    """Policy training (PPO from rsl-rl; hyperparameters of the paper where it gives them)."""
+
+    mode: Literal["specialised", "naive", "meta"] = Field(
+        "meta", description="specialised: one design; naive: PPO over random designs; meta: MAML."
+    )
+    iterations: int = Field(2000, ge=1, description="PPO updates (outer updates for meta).")
+    num_envs: int = Field(1000, ge=1, description="Parallel simulations.")
+    steps_per_env: int = Field(50, ge=1, description="Rollout length per update, policy steps.")
+    learning_rate: float = Field(5e-4, gt=0, description="Adam step size.")
+    gamma: float = Field(0.993, gt=0, le=1, description="Discount factor.")
+    lam: float = Field(0.95, ge=0, le=1, description="GAE lambda.")
+    clip_param: float = Field(0.2, gt=0, description="PPO clip range.")
+    entropy_coef: float = Field(0.0, ge=0, description="Entropy bonus coefficient.")
+    num_mini_batches: int = Field(10, ge=1, description="Mini-batches per PPO epoch.")
+    num_learning_epochs: int = Field(5, ge=1, description="PPO epochs per update (ours).")
+    hidden_dims: list[int] = Field([256, 128, 64], description="MLP hidden sizes (actor, critic).")
+    init_noise_std: float = Field(1.0, gt=0, description="Initial action standard deviation.")
+    meta: MetaConfig = Field(default_factory=MetaConfig, description="MAML settings.")
+    commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
+    checkpoint_every: int = Field(50, ge=1, description="Iterations between checkpoints.")
+    device: str = Field("auto", description="Torch device: auto (CUDA if present), cpu, cuda.")
+
+
+class AdaptationConfig(Section):
+    """Fast adaptation of the meta-policy to one design (DESIGN.md, Design optimisation)."""
+
+    updates: int = Field(5, ge=0, description="PPO updates U.")
+    steps_per_env: int = Field(50, ge=1, description="Rollout length T per update.")
+    num_envs: int = Field(300, ge=1, description="Parallel simulations N.")
+    learning_rate: float = Field(5e-4, gt=0, description="Adam step size.")
+
+
+class EvaluationConfig(Section):
+    """Scoring an (adapted) policy on a design."""
+
+    num_envs: int = Field(300, ge=1, description="Parallel simulations.")
+    steps: int = Field(250, ge=1, description="Scoring transitions per environment.")
+    commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
+
+
+class OutputConfig(Section):
+    """Where a run's folder is made."""
+
+    dir: str = Field("~/legforge-runs", description="Parent folder of run folders.")
+    name: str | None = Field(None, description="Run folder name (default: file stem + time).")
+
+
+class ExperimentBase(Section):
+    """Common part of every experiment; plugin sections are added from the registry."""
+
+    registry: ClassVar[Registry]
+
+    seed: int = Field(0, description="Seed of every random draw of the run.")
+    policy: str | None = Field(
+        None, description="Policy checkpoint: a shipped policy's short name or a path."
+    )
+    training: TrainingConfig = Field(default_factory=TrainingConfig, description="Training.")
+    adaptation: AdaptationConfig = Field(
+        default_factory=AdaptationConfig, description="Adaptation to a candidate design."
+    )
+    evaluation: EvaluationConfig = Field(
+        default_factory=EvaluationConfig, description="Scoring of a candidate design."
+    )
+    output: OutputConfig = Field(default_factory=OutputConfig, description="Run folder.")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _fill_design_defaults(cls, data: Any) -> Any:
+        """Fill each design parameter's missing bounds and nominal from the robot's defaults."""
+        robot = data.get("robot") if isinstance(data, dict) else None
+        if not isinstance(robot, dict) or not isinstance(robot.get("design"), list):
+            return data
+        info = cls.registry.kinds["robots"].get(robot.get("type"))
+        if info is None:
+            return data
+        design = []
+        for entry in robot["design"]:
+            if isinstance(entry, dict):
+                default = info.cls.design_defaults.get(entry.get("type"))
+                if default is not None:
+                    entry = {**default.model_dump(), **entry}
+            design.append(entry)
+        return {**data, "robot": {**robot, "design": design}}
+
+    @model_validator(mode="after")
+    def _unique_design_names(self):
+        names = [entry.name or entry.type for entry in self.robot.design]
+        for entry, name in zip(self.robot.design, names, strict=True):
+            entry.name = name
+        dupes = sorted({n for n in names if names.count(n) > 1})
+        if dupes:
+            raise ValueError(
+                f"robot.design lists {', '.join(dupes)} more than once; give each a distinct "
+                "name: (e.g. name: front_thigh)"
+            )
+        return self
+
+    @property
+    def design_names(self) -> list[str]:
+        return [entry.name for entry in self.robot.design]
+
+
+def _section(info, extra: dict[str, Any] | None = None) -> type[BaseModel]:
+    """The plugin's Config with ``type: Literal[name]`` (and ``extra`` fields) added."""
+    fields = {
+        "type": (Literal[info.name], Field(description=f"{info.description}")),
+        **(extra or {}),
+    }
+    model = create_model(f"{info.cls.__name__}Section", __base__=info.cls.Config, **fields)
+    model.__doc__ = info.cls.__doc__
+    return model
+
+
+def _union(registry: Registry, kind: str, extra: dict[str, Any] | None = None):
+    models = [_section(info, extra) for _, info in sorted(registry.kinds[kind].items())]
+    if not models:
+        return None
+    return Annotated[Union[tuple(models)], Field(discriminator="type")]  # noqa: UP007
+
+
+def build_experiment_model(registry: Registry) -> type[ExperimentBase]:
+    """The Experiment model for the plugins installed in ``registry``."""
+    design = _union(
+        registry,
+        "design_parameters",
+        {"name": (str | None, Field(None, description="Name in results (default: the type)."))},
+    )
+    robot_extra = {
+        "design": (
+            list[design] if design is not None else list[dict],
+            Field(default_factory=list, description="The design space: parameters to optimise."),
+        )
+    }
+    fields: dict[str, Any] = {}
+    for key, kind, default in (
+        ("robot", "robots", ...),
+        ("terrain", "terrains", ...),
+        ("objective", "objectives", ...),
+        ("optimizer", "optimizers", {"type": "cmaes"}),
+        ("executor", "executors", {"type": "local"}),
+    ):
+        extra = robot_extra if kind == "robots" else None
+        union = _union(registry, kind, extra)
+        if union is None:
+            fields[key] = (dict | None, Field(None, description=f"No {kind} plugin installed."))
+        else:
+            fields[key] = (
+                union,
+                Field(default, validate_default=True, description=f"The {kind[:-1]} section."),
+            )
+    model = create_model("Experiment", __base__=ExperimentBase, **fields)
+    model.registry = registry
+    return model
+
+
+@lru_cache(maxsize=8)
+def _cached_model(registry: Registry) -> type[ExperimentBase]:
+    return build_experiment_model(registry)
+
+
+def experiment_model(registry: Registry | None = None) -> type[ExperimentBase]:
+    return _cached_model(registry or get_registry())

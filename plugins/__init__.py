@@ -1,0 +1,1 @@
+"""Built-in legforge plugins, each registered through the ``legforge`` entry-point group."""

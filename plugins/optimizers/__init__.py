@@ -1,0 +1,148 @@
+"""Built-in optimizers on ask / tell: CMA-ES, any nevergrad optimizer by name, and a grid.
+
+Candidates are searched in the design box scaled to [-1, 1]; the nominal design is
+the starting point. Designs handed out and taken back are in the user's units.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import nevergrad as ng
+import numpy as np
+from legforge import hookimpl
+from legforge.api import Optimizer, OptimizerConfig
+from pydantic import Field
+
+
+class _Nevergrad(Optimizer):
+    """Shared ask / tell over a nevergrad optimizer in the normalised box."""
+
+    def _make(self, parametrization) -> ng.optimizers.base.Optimizer:
+        raise NotImplementedError
+
+    def __init__(self, config=None, **kwargs):
+        super().__init__(config, **kwargs)
+        param = ng.p.Array(init=self._to_unit(self.nominal), lower=-1.0, upper=1.0)
+        param.random_state = np.random.RandomState(self.seed)
+        self._opt = self._make(param)
+        self._asked: list = []
+        self._best = (np.inf, self.nominal.copy())
+
+    def _to_unit(self, x):
+        return 2.0 * (np.asarray(x, float) - self.low) / (self.high - self.low) - 1.0
+
+    def _from_unit(self, u):
+        return self.low + (np.clip(u, -1.0, 1.0) + 1.0) * 0.5 * (self.high - self.low)
+
+    def ask(self):
+        self._asked = [self._opt.ask() for _ in range(self.config.population)]
+        return [self._from_unit(c.value) for c in self._asked]
+
+    def tell(self, designs, costs):
+        if len(costs) != len(self._asked):
+            raise ValueError(f"told {len(costs)} costs for {len(self._asked)} asked designs")
+        for cand, design, cost in zip(self._asked, designs, costs, strict=True):
+            self._opt.tell(cand, float(cost))
+            if cost < self._best[0]:
+                self._best = (float(cost), np.asarray(design, float))
+        self._asked = []
+
+    def recommend(self):
+        return self._best[1].copy()
+
+
+class CMAESConfig(OptimizerConfig):
+    sigma: float = Field(
+        0.3, gt=0, description="Initial step of CMA-ES, in units of the half-width of the box."
+    )
+
+
+class CMAES(_Nevergrad):
+    """CMA-ES (nevergrad ParametrizedCMA) with a set population and initial step."""
+
+    name = "cmaes"
+    Config = CMAESConfig
+
+    def _make(self, param):
+        family = ng.families.ParametrizedCMA(
+            popsize=self.config.population, scale=self.config.sigma
+        )
+        budget = self.config.generations * self.config.population
+        return family(param, budget=budget, num_workers=self.config.population)
+
+
+class NevergradConfig(OptimizerConfig):
+    name: str = Field(
+        "DE", description="A nevergrad registry name: DE, TwoPointsDE, PSO, NGOpt, ..."
+    )
+
+
+class NevergradOptimizer(_Nevergrad):
+    """Any optimizer of nevergrad's registry, by name."""
+
+    name = "nevergrad"
+    Config = NevergradConfig
+
+    def _make(self, param):
+        from legforge.errors import PluginError
+        from legforge.registry import did_you_mean
+
+        registry = ng.optimizers.registry
+        if self.config.name not in registry:
+            raise PluginError(
+                f"optimizer.name: '{self.config.name}' is not a nevergrad optimizer."
+                f"{did_you_mean(self.config.name, registry)} See "
+                "nevergrad.optimizers.registry for the names."
+            )
+        budget = self.config.generations * self.config.population
+        return registry[self.config.name](param, budget=budget, num_workers=self.config.population)
+
+
+class GridConfig(OptimizerConfig):
+    points: list[int] | int = Field(
+        12, description="Grid points per design parameter (one number for all, or one each)."
+    )
+    generations: int = Field(1, ge=1, description="Unused by grid: the whole grid is one round.")
+    population: int = Field(1, ge=1, description="Unused by grid: every point is asked at once.")
+
+
+class Grid(Optimizer):
+    """Every point of a regular grid over the box (cost maps)."""
+
+    name = "grid"
+    Config = GridConfig
+
+    def __init__(self, config=None, **kwargs):
+        super().__init__(config, **kwargs)
+        dims = len(self.low)
+        points = self.config.points
+        counts = [points] * dims if isinstance(points, int) else list(points)
+        if len(counts) != dims:
+            raise ValueError(f"grid.points has {len(counts)} entries for {dims} parameters")
+        bounds = zip(self.low, self.high, counts, strict=True)
+        axes = [np.linspace(lo, hi, n) for lo, hi, n in bounds]
+        self.points = [np.array(p) for p in itertools.product(*axes)]
+        self._done = False
+        self._best = (np.inf, self.nominal.copy())
+
+    def ask(self):
+        return [] if self._done else [p.copy() for p in self.points]
+
+    def tell(self, designs, costs):
+        self._done = True
+        for design, cost in zip(designs, costs, strict=True):
+            if cost < self._best[0]:
+                self._best = (float(cost), np.asarray(design, float))
+
+    def recommend(self):
+        return self._best[1].copy()
+
+
+@hookimpl
+def register_optimizers(register):
+    for cls in (CMAES, NevergradOptimizer, Grid):
+        register(cls)
+
+
+__all__ = ["CMAES", "Grid", "NevergradOptimizer"]

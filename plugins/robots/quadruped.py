@@ -1,0 +1,241 @@
+"""A procedural quadruped in ``mujoco.MjSpec``: boxes, cylinders, capsules and sphere feet.
+
+Leg conventions (the contract the built-in design parameters edit):
+
+- bodies ``{leg}_HIP`` (joint ``{leg}_HAA``, axis x), ``{leg}_THIGH`` (``{leg}_HFE``, y),
+  ``{leg}_SHANK`` (``{leg}_KFE``, y) and ``{leg}_FOOT`` (no joint), legs LF, RF, LH, RH;
+- at zero joint angles the thigh and shank hang straight down: the shank body sits at
+  ``(0, 0, -thigh_length)`` in the thigh, the foot sphere centre at ``(0, 0, -shank_length)``
+  in the shank (knee to foot centre). The lateral offsets of the real leg are lumped
+  into the hip, so that a length scale changes the joint-to-joint distance exactly;
+- link geoms ``{leg}_thigh`` and ``{leg}_shank`` are capsules that carry the link mass
+  (the compiler computes the inertia from the shape), the foot ``{leg}_foot`` a sphere;
+- one motor actuator ``{joint}`` per joint, torque in N m; ``actuator.userdata`` holds
+  ``[torque_limit_nm, saturation_nm, speed_limit_rad_s, gear]`` for the DC-motor envelope.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+LEGS = ("LF", "RF", "LH", "RH")
+JOINT_TYPES = ("HAA", "HFE", "KFE")
+ACTUATOR_USER = 4  # torque_limit_nm, saturation_nm, speed_limit_rad_s, gear
+
+# Collision filter: robot geoms (type 2) touch only the ground (affinity 2), never each
+# other. Each simulation holds one robot, so this removes only self-collisions.
+ROBOT_CONTYPE, GROUND_CONAFFINITY = 2, 2
+
+
+@dataclass(frozen=True)
+class Motor:
+    """Motor side of a joint drive; a gear g maps it to the joint (DESIGN.md, actuators)."""
+
+    peak_torque_nm: float
+    saturation_torque_nm: float
+    max_speed_rad_s: float
+    rotor_inertia_kgm2: float
+
+    def at_joint(self, gear: float) -> tuple[float, float, float, float]:
+        """(torque_limit_nm, saturation_nm, speed_limit_rad_s, armature_kgm2) at gear g."""
+        return (
+            gear * self.peak_torque_nm,
+            gear * self.saturation_torque_nm,
+            self.max_speed_rad_s / gear,
+            self.rotor_inertia_kgm2 * gear**2,
+        )
+
+
+@dataclass(frozen=True)
+class QuadrupedFigures:
+    """Dimensions and masses of a quadruped (LF leg; other legs mirrored)."""
+
+    base_mass_kg: float
+    base_com_m: tuple[float, float, float]
+    base_inertia: tuple[float, float, float, float, float, float]  # ixx iyy izz ixy ixz iyz
+    base_box_m: tuple[float, float, float]  # full sizes
+    haa_pos_m: tuple[float, float]  # |x|, |y| of the HAA joint in the base
+    hip_to_hfe_m: tuple[float, float]  # |x|, |y| from HAA to HFE (all lateral offset lumped)
+    hip_mass_kg: float
+    hip_com_m: tuple[float, float, float]  # LF, relative to HAA
+    hip_inertia: tuple[float, float, float]  # principal, about the hip com
+    thigh_length_m: float
+    thigh_mass_kg: float
+    thigh_radius_m: float
+    shank_length_m: float  # knee to foot sphere centre
+    shank_mass_kg: float
+    shank_radius_m: float
+    foot_mass_kg: float
+    foot_radius_m: float
+    motor: Motor
+    gears: dict[str, float]  # joint type -> nominal gear
+    haa_range_rad: tuple[float, float]  # left legs; mirrored for right legs
+    kp_nm_rad: float
+    kd_nms_rad: float
+    default_angles_rad: dict[str, float]  # HAA, F_HFE, H_HFE, F_KFE, H_KFE
+    joint_damping: float = 0.0
+    joint_frictionloss: float = 0.0
+
+
+def _sign(leg: str) -> tuple[float, float]:
+    return (1.0 if leg[1] == "F" else -1.0, 1.0 if leg[0] == "L" else -1.0)
+
+
+def default_pose(fig: QuadrupedFigures) -> np.ndarray:
+    """Joint angles (12,) in the order LF, RF, LH, RH x HAA, HFE, KFE."""
+    a = fig.default_angles_rad
+    pose = []
+    for leg in LEGS:
+        front = leg[1] == "F"
+        pose += [a["HAA"], a["F_HFE" if front else "H_HFE"], a["F_KFE" if front else "H_KFE"]]
+    return np.array(pose)
+
+
+def build_quadruped(fig: QuadrupedFigures, name: str) -> mujoco.MjSpec:
+    spec = mujoco.MjSpec()
+    spec.modelname = name
+    spec.nuser_actuator = ACTUATOR_USER
+    spec.option.timestep = 0.005
+    spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_AUTO
+    base = spec.worldbody.add_body(name="base", pos=[0, 0, 0.7])
+    base.add_freejoint(name="root")
+    base.explicitinertial = True
+    base.mass = fig.base_mass_kg
+    base.ipos = list(fig.base_com_m)
+    base.fullinertia = list(fig.base_inertia)
+    base.add_geom(
+        name="base",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[s / 2 for s in fig.base_box_m],
+        contype=ROBOT_CONTYPE,
+        conaffinity=0,
+        mass=0,
+        rgba=[0.8, 0.5, 0.1, 1],
+    )
+    base.add_site(name="imu", pos=[0, 0, 0])
+    for leg in LEGS:
+        _add_leg(spec, base, fig, leg)
+    for leg in LEGS:
+        for jt in JOINT_TYPES:
+            _add_actuator(spec, fig, f"{leg}_{jt}", fig.gears[jt])
+        spec.add_sensor(
+            name=f"{leg}_foot_contact",
+            type=mujoco.mjtSensor.mjSENS_CONTACT,
+            objtype=mujoco.mjtObj.mjOBJ_BODY,
+            objname=f"{leg}_FOOT",
+            intprm=[1, 0, 1],
+        )
+    for leg in LEGS:  # the other bodies, for the collision penalty and falls
+        for part in ("THIGH", "SHANK"):
+            spec.add_sensor(
+                name=f"{leg}_{part.lower()}_contact",
+                type=mujoco.mjtSensor.mjSENS_CONTACT,
+                objtype=mujoco.mjtObj.mjOBJ_BODY,
+                objname=f"{leg}_{part}",
+                intprm=[1, 0, 1],
+            )
+    spec.add_sensor(
+        name="base_contact",
+        type=mujoco.mjtSensor.mjSENS_CONTACT,
+        objtype=mujoco.mjtObj.mjOBJ_BODY,
+        objname="base",
+        intprm=[1, 0, 1],
+    )
+    return spec
+
+
+def _add_leg(spec, base, fig: QuadrupedFigures, leg: str) -> None:
+    sx, sy = _sign(leg)
+    hip = base.add_body(name=f"{leg}_HIP", pos=[sx * fig.haa_pos_m[0], sy * fig.haa_pos_m[1], 0])
+    lo, hi = fig.haa_range_rad
+    hip.add_joint(
+        name=f"{leg}_HAA",
+        axis=[1, 0, 0],
+        range=[lo, hi] if sy > 0 else [-hi, -lo],
+        limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+        damping=fig.joint_damping,
+        frictionloss=fig.joint_frictionloss,
+    )
+    hip.explicitinertial = True
+    hip.mass = fig.hip_mass_kg
+    cx, cy, cz = fig.hip_com_m
+    hip.ipos = [sx * cx, sy * cy, cz]
+    hip.inertia = list(fig.hip_inertia)
+    hx, hy = fig.hip_to_hfe_m
+    hip.add_geom(
+        name=f"{leg}_hip",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        size=[0.045, 0, 0],
+        fromto=[0, 0, 0, sx * hx, sy * hy, 0],
+        contype=0,
+        conaffinity=0,
+        mass=0,
+        rgba=[0.3, 0.3, 0.3, 1],
+    )
+    thigh = hip.add_body(name=f"{leg}_THIGH", pos=[sx * hx, sy * hy, 0])
+    thigh.add_joint(
+        name=f"{leg}_HFE",
+        axis=[0, 1, 0],
+        damping=fig.joint_damping,
+        frictionloss=fig.joint_frictionloss,
+    )
+    thigh.add_geom(
+        name=f"{leg}_thigh",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        size=[fig.thigh_radius_m, 0, 0],
+        fromto=[0, 0, 0, 0, 0, -fig.thigh_length_m],
+        mass=fig.thigh_mass_kg,
+        contype=ROBOT_CONTYPE,
+        conaffinity=0,
+        rgba=[0.6, 0.6, 0.6, 1],
+    )
+    shank = thigh.add_body(name=f"{leg}_SHANK", pos=[0, 0, -fig.thigh_length_m])
+    shank.add_joint(
+        name=f"{leg}_KFE",
+        axis=[0, 1, 0],
+        damping=fig.joint_damping,
+        frictionloss=fig.joint_frictionloss,
+    )
+    shank.add_geom(
+        name=f"{leg}_shank",
+        type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+        size=[fig.shank_radius_m, 0, 0],
+        fromto=[0, 0, 0, 0, 0, -(fig.shank_length_m - fig.foot_radius_m)],
+        mass=fig.shank_mass_kg,
+        contype=ROBOT_CONTYPE,
+        conaffinity=0,
+        rgba=[0.5, 0.5, 0.5, 1],
+    )
+    foot = shank.add_body(name=f"{leg}_FOOT", pos=[0, 0, -fig.shank_length_m])
+    foot.add_geom(
+        name=f"{leg}_foot",
+        type=mujoco.mjtGeom.mjGEOM_SPHERE,
+        size=[fig.foot_radius_m, 0, 0],
+        mass=fig.foot_mass_kg,
+        contype=ROBOT_CONTYPE,
+        conaffinity=0,
+        condim=3,
+        friction=[1.0, 0.005, 0.0001],
+        rgba=[0.1, 0.1, 0.1, 1],
+    )
+
+
+def _add_actuator(spec, fig: QuadrupedFigures, joint: str, gear: float) -> None:
+    act = spec.add_actuator(name=joint, target=joint, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+    act.set_to_motor()
+    set_gear(spec, fig.motor, joint, gear)
+
+
+def set_gear(spec: mujoco.MjSpec, motor: Motor, joint: str, gear: float) -> None:
+    """Set a joint's drive to ``gear``: limits, envelope and reflected rotor inertia."""
+    torque, saturation, speed, armature = motor.at_joint(gear)
+    act = spec.actuator(joint)
+    act.ctrlrange = [-torque, torque]
+    act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    act.forcerange = [-torque, torque]
+    act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    act.userdata = [torque, saturation, speed, gear]
+    spec.joint(joint).armature = armature
