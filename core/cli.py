@@ -7,10 +7,11 @@ import sys
 from pathlib import Path
 
 import typer
-from legforge.errors import UserError
 from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
+
+from legforge.errors import UserError
 
 app = typer.Typer(
     help="legforge: optimal design of legged robots with meta reinforcement learning.",

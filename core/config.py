@@ -10,8 +10,9 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Annotated, Any, ClassVar, Literal, Union
 
-from legforge.registry import Registry, get_registry
 from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
+
+from legforge.registry import Registry, get_registry
 
 
 class Section(BaseModel):

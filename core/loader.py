@@ -6,10 +6,11 @@ from pathlib import Path
 from typing import Any, get_args
 
 import yaml
+from pydantic import BaseModel, ValidationError
+
 from legforge.config import ExperimentBase, experiment_model
 from legforge.errors import ExperimentError
 from legforge.registry import Registry, did_you_mean
-from pydantic import BaseModel, ValidationError
 
 MAX_ERRORS = 5
 

@@ -15,6 +15,7 @@ import os
 from dataclasses import dataclass
 
 import pluggy
+
 from legforge import api, hookspecs
 from legforge.errors import PluginError
 

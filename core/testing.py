@@ -12,6 +12,7 @@ import inspect
 import re
 
 import numpy as np
+
 from legforge import api
 
 NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]*$")

@@ -1,6 +1,7 @@
 import json
 
 import pytest
+
 from legforge.errors import ExperimentError
 from legforge.loader import load_experiment
 

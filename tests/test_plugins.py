@@ -3,6 +3,7 @@ import os
 import sys
 
 import pytest
+
 from legforge import api, hookimpl
 from legforge.errors import PluginError
 from legforge.registry import KINDS, Registry, get_registry

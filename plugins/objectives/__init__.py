@@ -15,9 +15,10 @@ Each function returns one cost per environment, ``(envs,)``; lower is better.
 from __future__ import annotations
 
 import numpy as np
+from pydantic import Field
+
 from legforge import hookimpl
 from legforge.api import Objective, PluginConfig
-from pydantic import Field
 
 GRAVITY_MPS2 = 9.81
 TRADE_OFF_CLIP = 100.0  # DESIGN.md: w_t = min(exp(1.5 (e_v^2 + e_w^2)), 100)

@@ -10,9 +10,10 @@ import itertools
 
 import nevergrad as ng
 import numpy as np
+from pydantic import Field
+
 from legforge import hookimpl
 from legforge.api import Optimizer, OptimizerConfig
-from pydantic import Field
 
 
 class _Nevergrad(Optimizer):

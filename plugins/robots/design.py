@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import ClassVar
 
 import mujoco
+
 from legforge.api import DesignParameter, Robot
 from legforge.plugins.robots.quadruped import LEGS, set_gear
 

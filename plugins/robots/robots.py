@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import ClassVar
 
 import numpy as np
+
 from legforge.api import DesignDefault, Robot
 from legforge.plugins.robots.quadruped import (
     Motor,

@@ -8,9 +8,10 @@ pattern with more relief, so roughness grows monotonically with difficulty.
 from __future__ import annotations
 
 import numpy as np
+from pydantic import Field
+
 from legforge import hookimpl
 from legforge.api import Terrain, TerrainConfig
-from pydantic import Field
 
 
 class Flat(Terrain):

@@ -1,0 +1,62 @@
+"""Policies modulating trajectory generators (Lee et al. 2020): phases, foot paths, IK.
+
+Each foot has a phase generator; the policy offsets its frequency and adds a residual
+to the periodic foot target; inverse kinematics of the design's own leg (its link
+lengths, read from the compiled model) turns foot targets into joint targets.
+Arrays are ``(num_envs, 4 legs, ...)``, legs LF, RF, LH, RH.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+BASE_FREQUENCY_HZ = 1.25  # our choice: a trot at 1.25 Hz, as in Lee et al. 2020
+TROT_OFFSETS = np.array([0.0, np.pi, np.pi, 0.0])  # LF, RF, LH, RH
+FREQUENCY_SCALE_HZ = 1.0  # policy output 1 = +1 Hz
+RESIDUAL_SCALE_M = 0.05  # policy output 1 = 5 cm of foot residual
+CLEARANCE_SHARE = 0.12  # swing height as a share of (thigh + shank)
+KNEE_SIGN = np.array([-1.0, -1.0, 1.0, 1.0])  # front knees bend back, hind knees forward
+
+
+class LegGeometry:
+    """Per-environment leg dimensions, ``(num_envs, 4)`` each."""
+
+    def __init__(self, hip_x, hip_y, thigh, shank):
+        self.hip_x, self.hip_y = hip_x, hip_y  # HAA -> HFE offset in the hip frame
+        self.thigh, self.shank = thigh, shank
+
+    def forward(self, q: np.ndarray) -> np.ndarray:
+        """Foot centre relative to the HAA joint, base axes, from joints ``(n, 4, 3)``."""
+        q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2]
+        x = self.hip_x - self.thigh * np.sin(q2) - self.shank * np.sin(q2 + q3)
+        zs = -self.thigh * np.cos(q2) - self.shank * np.cos(q2 + q3)
+        y = self.hip_y * np.cos(q1) - zs * np.sin(q1)
+        z = self.hip_y * np.sin(q1) + zs * np.cos(q1)
+        return np.stack([x, y, z], axis=-1)
+
+    def inverse(self, p: np.ndarray) -> np.ndarray:
+        """Joint angles ``(n, 4, 3)`` that put each foot at ``p`` (relative to HAA)."""
+        px, py, pz = p[..., 0], p[..., 1], p[..., 2]
+        r2 = py**2 + pz**2
+        zs = -np.sqrt(np.maximum(r2 - self.hip_y**2, 1e-6))
+        q1 = np.arctan2(pz, py) - np.arctan2(zs, self.hip_y)
+        x = px - self.hip_x
+        reach = 0.98 * (self.thigh + self.shank)
+        d2 = np.minimum(x**2 + zs**2, reach**2)
+        c3 = (d2 - self.thigh**2 - self.shank**2) / (2 * self.thigh * self.shank)
+        q3 = KNEE_SIGN * np.arccos(np.clip(c3, -1.0, 1.0))
+        alpha = np.arctan2(-x, -zs)
+        q2 = alpha - np.arctan2(self.shank * np.sin(q3), self.thigh + self.shank * np.cos(q3))
+        q1 = (q1 + np.pi) % (2 * np.pi) - np.pi
+        return np.stack([q1, q2, q3], axis=-1)
+
+
+def foot_path(phase: np.ndarray, clearance_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Periodic foot height offset ``(n, 4)`` and the swing mask (phase in [0, pi))."""
+    swing = phase < np.pi
+    height = np.where(swing, clearance_m * np.sin(np.minimum(phase, np.pi)), 0.0)
+    return height, swing
+
+
+def advance(phase: np.ndarray, frequency_hz: np.ndarray, dt_s: float) -> np.ndarray:
+    return (phase + 2 * np.pi * frequency_hz * dt_s) % (2 * np.pi)

@@ -1,0 +1,134 @@
+"""Designs to compiled models: the robot's spec, edited by its design parameters, plus ground.
+
+A design is a vector in the order of the experiment's design space. Every edit is
+made on the ``MjSpec`` before compilation, so derived quantities (inertias, body
+masses, armature in the mass matrix) follow. Models are cached per design and
+foot friction, since an optimisation asks for the same models many times.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from legforge.api import DesignParameter, Robot
+from legforge.errors import UserError
+from legforge.plugins.robots.quadruped import LEGS
+from legforge.terrain_field import TerrainField
+
+
+@dataclass(frozen=True)
+class DesignDim:
+    """One axis of a design space, with its editor."""
+
+    name: str
+    param: DesignParameter
+    low: float
+    high: float
+    nominal: float
+
+    def to_unit(self, value: float) -> float:
+        return 2.0 * (value - self.low) / (self.high - self.low) - 1.0
+
+
+class ModelFactory:
+    def __init__(
+        self,
+        robot: Robot,
+        dims: list[DesignDim],
+        ground: TerrainField | None,
+        cache_size: int = 256,
+    ):
+        self.robot, self.dims, self.ground = robot, dims, ground
+        self._cache: OrderedDict[tuple, mujoco.MjModel] = OrderedDict()
+        self.cache_size = cache_size
+
+    @property
+    def nominal(self) -> np.ndarray:
+        return np.array([d.nominal for d in self.dims])
+
+    def check(self, design) -> np.ndarray:
+        """The design as an array, or a UserError naming the parameter out of its bounds."""
+        design = np.asarray(design, dtype=float).reshape(-1)
+        if design.shape != (len(self.dims),):
+            raise UserError(
+                f"a design of {self.robot.name} has {len(self.dims)} values "
+                f"({', '.join(d.name for d in self.dims)}), got {design.size}"
+            )
+        for dim, value in zip(self.dims, design, strict=True):
+            if not (dim.low - 1e-9 <= value <= dim.high + 1e-9) or not np.isfinite(value):
+                raise UserError(
+                    f"design parameter {dim.name} = {value:g} is outside its bounds "
+                    f"[{dim.low:g}, {dim.high:g}]"
+                )
+        return design
+
+    def to_unit(self, design) -> np.ndarray:
+        """The design scaled to [-1, 1] per axis, as the policy observes it."""
+        return np.array([d.to_unit(v) for d, v in zip(self.dims, design, strict=True)])
+
+    def spec(self, design, foot_friction: float = 1.0) -> mujoco.MjSpec:
+        design = self.check(design)
+        spec = self.robot.build_spec()
+        for dim, value in zip(self.dims, design, strict=True):
+            dim.param.apply(spec, self.robot, float(value))
+        for leg in LEGS:
+            spec.geom(f"{leg}_foot").friction = [foot_friction, 0.005, 0.0001]
+        if self.ground is not None:
+            self.ground.add_to(spec)
+        return spec
+
+    def model(self, design, foot_friction: float = 1.0) -> mujoco.MjModel:
+        key = (tuple(np.round(np.asarray(design, float), 12)), round(foot_friction, 9))
+        model = self._cache.get(key)
+        if model is None:
+            model = self.spec(design, foot_friction).compile()
+            self._cache[key] = model
+            if len(self._cache) > self.cache_size:
+                self._cache.popitem(last=False)
+        else:
+            self._cache.move_to_end(key)
+        return model
+
+
+def describe(model: mujoco.MjModel, standing_height_m: float | None = None) -> dict:
+    """A built design as a user checks it: masses, link lengths, joint limits."""
+
+    def body(name):
+        return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+
+    legs = {}
+    for leg in LEGS:
+        shank, foot = body(f"{leg}_SHANK"), body(f"{leg}_FOOT")
+        legs[leg] = {
+            "thigh_length_m": float(np.linalg.norm(model.body_pos[shank])),
+            "shank_length_m": float(np.linalg.norm(model.body_pos[foot])),
+            "hip_mass_kg": float(model.body_mass[body(f"{leg}_HIP")]),
+            "thigh_mass_kg": float(model.body_mass[body(f"{leg}_THIGH")]),
+            "shank_mass_kg": float(model.body_mass[shank]),
+            "foot_mass_kg": float(model.body_mass[foot]),
+        }
+    joints = {}
+    for i in range(model.nu):
+        joint_id = model.actuator_trnid[i, 0]
+        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, joint_id)
+        torque, saturation, speed, gear = model.actuator_user[i, :4]
+        joints[name] = {
+            "torque_limit_nm": float(torque),
+            "saturation_torque_nm": float(saturation),
+            "speed_limit_rad_s": float(speed),
+            "gear": float(gear),
+            "armature": float(model.dof_armature[model.jnt_dofadr[joint_id]]),
+        }
+    out = {
+        "total_mass_kg": float(model.body_mass.sum()),
+        "base_mass_kg": float(model.body_mass[body("base")]),
+        "legs": legs,
+        "joints": joints,
+    }
+    if standing_height_m is not None:
+        out["standing_height_m"] = standing_height_m
+    return out
