@@ -92,6 +92,125 @@ def schema():
     typer.echo(json.dumps(model.model_json_schema(), indent=2))
 
 
+@app.command()
+def describe(
+    robot: str = typer.Argument(..., help="Robot plugin name."),
+    sets: list[str] = typer.Option([], "--set", help="Design parameter NAME=VALUE (repeat)."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """The built design as a user checks it: masses, link lengths, joint limits."""
+    import numpy as np
+
+    from legforge.builders import parse_sets, robot_dims
+    from legforge.gait import LegGeometry
+    from legforge.model_factory import ModelFactory
+    from legforge.model_factory import describe as describe_model
+
+    try:
+        bot, dims = robot_dims(robot)
+        values = parse_sets(sets, dims, robot)
+    except UserError as exc:
+        fail(exc)
+    factory = ModelFactory(bot, dims, ground=None)
+    design = np.array([values.get(d.name, d.nominal) for d in dims])
+    model = factory.model(design)
+    pose = bot.default_joint_pos().reshape(1, 4, 3)
+    foot_radius = float(model.geom_size[model.geom("LF_foot").id, 0])
+    height = float(LegGeometry.from_models([model]).standing_height(pose, foot_radius)[0])
+    info = describe_model(model, standing_height_m=height)
+    info = {
+        "robot": robot,
+        "design": dict(zip([d.name for d in dims], design.tolist(), strict=True)),
+        **info,
+    }
+    if as_json:
+        typer.echo(json.dumps(info, indent=2))
+        return
+    console.print(
+        f"[bold]{robot}[/]  " + ", ".join(f"{k} = {v:g}" for k, v in info["design"].items())
+    )
+    console.print(
+        f"total mass {info['total_mass_kg']:.2f} kg, base {info['base_mass_kg']:.2f} kg, "
+        f"standing height {height:.3f} m (HAA joints above flat ground)"
+    )
+    legs = Table("leg", "thigh m", "shank m", "hip kg", "thigh kg", "shank kg", "foot kg")
+    for leg, d in info["legs"].items():
+        legs.add_row(
+            leg,
+            *(
+                f"{d[k]:.3f}"
+                for k in (
+                    "thigh_length_m",
+                    "shank_length_m",
+                    "hip_mass_kg",
+                    "thigh_mass_kg",
+                    "shank_mass_kg",
+                    "foot_mass_kg",
+                )
+            ),
+        )
+    console.print(legs)
+    joints = Table("joint", "torque limit N m", "speed limit rad/s", "gear", "armature kg m^2")
+    for name, d in info["joints"].items():
+        joints.add_row(
+            name,
+            f"{d['torque_limit_nm']:.1f}",
+            f"{d['speed_limit_rad_s']:.2f}",
+            f"{d['gear']:.2f}",
+            f"{d['armature']:.5f}",
+        )
+    console.print(joints)
+
+
+bench_app = typer.Typer(help="Benchmarks (medians of repeats, ratios from the same run).")
+app.add_typer(bench_app, name="bench")
+
+
+@bench_app.command("env")
+def bench_env_cmd(
+    robot: str = typer.Option("custom_quadruped", help="Robot plugin name."),
+    terrain: str = typer.Option("flat", help="Terrain plugin name."),
+    sims: str = typer.Option("64,256,1024", help="Numbers of simulations."),
+    threads: str = typer.Option("1,2", help="Thread counts."),
+    steps: int = typer.Option(25, help="Control steps per repeat."),
+    repeats: int = typer.Option(5, help="Repeats (the median is reported)."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """BatchEnv steps/s with random actions vs the raw physics rate of the same batch."""
+    from legforge.bench import bench_env
+
+    def show(row):
+        if not as_json:
+            console.print(
+                f"{row['num_sims']:5d} sims, {row['threads']} thread(s): "
+                f"env {row['env_steps_per_s']:9.0f} steps/s, physics "
+                f"{row['physics_steps_per_s']:9.0f} steps/s, ratio {row['ratio']:.2f}"
+            )
+
+    try:
+        result = bench_env(
+            robot,
+            terrain,
+            tuple(int(s) for s in sims.split(",")),
+            tuple(int(t) for t in threads.split(",")),
+            steps,
+            repeats,
+            progress=show,
+        )
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(result, indent=2))
+    else:
+        at = result["at"]
+        console.print(
+            f"[bold]{robot} on {terrain}, {at['num_sims']} sims, {at['threads']} threads:[/] "
+            f"{result['env_steps_per_s']:.0f} env steps/s, "
+            f"{result['physics_steps_per_s']:.0f} physics control steps/s "
+            f"(4 substeps), ratio {result['ratio']:.2f}"
+        )
+
+
 def main() -> None:
     try:
         app()

@@ -93,6 +93,8 @@ class BatchEnv(VecEnv):
         self.col = np.zeros(n, dtype=int)
         self.tau = np.zeros((n, 12))
         self.diverged_total = 0
+        self.control_log: np.ndarray | None = None  # (steps * substeps, n, nu) when set
+        self.control_log_at = 0
         self._warnings = np.zeros((n, len(_BAD_WARNINGS)))
         self.signals: dict[str, np.ndarray] = {}
         self.set_designs(np.tile(factory.nominal, (n, 1)) if designs is None else designs)
@@ -136,30 +138,16 @@ class BatchEnv(VecEnv):
 
     def _read_models(self, models):
         """Per-environment constants, read from each compiled model (never patched)."""
-
-        def body(m, name):
-            return m.body_pos[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)]
-
         n = self.num_envs
-        hip_x, hip_y, thigh, shank = (np.zeros((n, 4)) for _ in range(4))
-        self.haa_pos = np.zeros((n, 4, 3))
-        self.limits = np.zeros((n, 3, 12))  # torque, saturation, speed
-        self.total_mass = np.zeros(n)
-        for i, m in enumerate(models):
-            for j, leg in enumerate(LEGS):
-                hip_x[i, j], hip_y[i, j] = body(m, f"{leg}_THIGH")[:2]
-                thigh[i, j] = -body(m, f"{leg}_SHANK")[2]
-                shank[i, j] = -body(m, f"{leg}_FOOT")[2]
-                self.haa_pos[i, j] = body(m, f"{leg}_HIP")
-            self.limits[i] = m.actuator_user[:, :3].T
-            self.total_mass[i] = m.body_mass.sum()
-        self.legs = gait.LegGeometry(hip_x, hip_y, thigh, shank)
-        self.foot_radius = models[0].geom_size[
-            mujoco.mj_name2id(models[0], mujoco.mjtObj.mjOBJ_GEOM, "LF_foot"), 0
-        ]
-        self.stance = self.legs.forward(self.default_q.reshape(n, 4, 3))  # (n, 4, 3)
-        self.standing_height = -self.stance[..., 2].min(axis=1) + self.foot_radius
-        self.clearance = gait.CLEARANCE_SHARE * (thigh + shank)
+        self.legs = gait.LegGeometry.from_models(models)
+        self.limits = np.stack([m.actuator_user[:, :3].T for m in models])  # (n, 3, 12)
+        self.total_mass = np.array([m.body_mass.sum() for m in models])
+        foot = mujoco.mj_name2id(models[0], mujoco.mjtObj.mjOBJ_GEOM, "LF_foot")
+        self.foot_radius = float(models[0].geom_size[foot, 0])
+        pose = self.default_q.reshape(n, 4, 3)
+        self.stance = self.legs.forward(pose)  # (n, 4, 3), relative to the HAA joints
+        self.standing_height = self.legs.standing_height(pose, self.foot_radius)
+        self.clearance = gait.CLEARANCE_SHARE * (self.legs.thigh + self.legs.shank)
 
     # --- resets ----------------------------------------------------------------------
 
@@ -217,7 +205,7 @@ class BatchEnv(VecEnv):
         self.targets[ids] = self.stance[ids].reshape(n, 1, 12)
         self.q_des[ids] = self.default_q[ids]
         self.episode_length_buf[ids] = 0
-        self._warnings[ids] = self.batch.warning[ids][:, _BAD_WARNINGS, 0]
+        self._warnings[ids] = self.batch.warning[ids][:, _BAD_WARNINGS, 1]
 
     def reset(self) -> TensorDict:
         self.reset_idx(np.arange(self.num_envs))
@@ -245,7 +233,7 @@ class BatchEnv(VecEnv):
         qd_sum = np.zeros_like(tau_sum)
         power_sum = np.zeros_like(tau_sum)
         failed = np.zeros(self.num_envs, dtype=bool)
-        for _ in range(self.substeps):
+        for sub in range(self.substeps):
             q, qd = self.qpos[:, 7:], self.qvel[:, 6:]
             tau = self.kp * (self.q_des - q) - self.kd * qd
             # DC motor envelope (as IsaacLab's DCMotor): less torque the faster it turns
@@ -253,6 +241,8 @@ class BatchEnv(VecEnv):
             bottom = np.clip(saturation * (-1.0 - qd / speed), -torque, 0.0)
             tau = np.clip(tau, bottom, top)
             self.ctrl[:] = tau
+            if self.control_log is not None:  # the benchmark replays these torques
+                self.control_log[self.control_log_at + sub] = tau
             tau_sum += tau
             qd_sum += qd
             power_sum += np.maximum(tau * qd, 0.0)
@@ -260,6 +250,8 @@ class BatchEnv(VecEnv):
                 self.batch.step()
             except mujoco.batch.SimulationError as exc:
                 failed[exc.ids] = True
+        if self.control_log is not None:
+            self.control_log_at += self.substeps
         k = 1.0 / self.substeps
         return tau_sum * k, qd_sum * k, power_sum * k, failed
 
@@ -271,7 +263,7 @@ class BatchEnv(VecEnv):
         self.tau = tau
         self.episode_length_buf += 1
 
-        warnings = self.batch.warning[:, _BAD_WARNINGS, 0]
+        warnings = self.batch.warning[:, _BAD_WARNINGS, 1]
         diverged = (
             failed
             | (warnings > self._warnings).any(axis=1)

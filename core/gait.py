@@ -25,6 +25,31 @@ class LegGeometry:
         self.hip_x, self.hip_y = hip_x, hip_y  # HAA -> HFE offset in the hip frame
         self.thigh, self.shank = thigh, shank
 
+    @classmethod
+    def from_models(cls, models) -> LegGeometry:
+        """Read each model's compiled leg dimensions (the design's own link lengths)."""
+        import mujoco
+
+        from legforge.plugins.robots.quadruped import LEGS
+
+        dims = np.zeros((4, len(models), 4))
+        for i, m in enumerate(models):
+            for j, leg in enumerate(LEGS):
+
+                def pos(name, m=m, leg=leg):
+                    return m.body_pos[
+                        mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f"{leg}_{name}")
+                    ]
+
+                dims[0, i, j], dims[1, i, j] = pos("THIGH")[:2]
+                dims[2, i, j] = -pos("SHANK")[2]
+                dims[3, i, j] = -pos("FOOT")[2]
+        return cls(*dims)
+
+    def standing_height(self, pose: np.ndarray, foot_radius_m: float) -> np.ndarray:
+        """Height of the HAA joints above flat ground at joint angles ``pose (n, 4, 3)``."""
+        return -self.forward(pose)[..., 2].min(axis=-1) + foot_radius_m
+
     def forward(self, q: np.ndarray) -> np.ndarray:
         """Foot centre relative to the HAA joint, base axes, from joints ``(n, 4, 3)``."""
         q1, q2, q3 = q[..., 0], q[..., 1], q[..., 2]

@@ -1,0 +1,239 @@
+import json
+
+import mujoco
+import numpy as np
+import pytest
+import torch
+
+from legforge.builders import robot_dims
+from legforge.config import CommandRanges
+from legforge.env import BatchEnv
+from legforge.gait import LegGeometry
+from legforge.model_factory import ModelFactory, describe
+from legforge.plugins.robots.quadruped import LEGS
+from legforge.registry import get_registry
+from legforge.terrain_field import TerrainField
+
+from .conftest import run_cli
+
+
+def factory(robot="custom_quadruped", terrain="flat", difficulty=0.5, seed=0):
+    bot, dims = robot_dims(robot)
+    ground = TerrainField([get_registry().get("terrains", terrain).cls()], [difficulty], seed=seed)
+    return ModelFactory(bot, dims, ground)
+
+
+def design(f, **values):
+    return np.array([values.get(d.name, d.nominal) for d in f.dims])
+
+
+@pytest.mark.parametrize(
+    ("param", "key", "mass_key"),
+    [
+        ("thigh_length_scale", "thigh_length_m", "thigh_mass_kg"),
+        ("shank_length_scale", "shank_length_m", "shank_mass_kg"),
+    ],
+)
+def test_length_scale_scales_length_and_mass(param, key, mass_key):
+    f = factory()
+    nominal = describe(f.model(f.nominal))
+    scaled = describe(f.model(design(f, **{param: 1.3})))
+    for leg in LEGS:
+        assert scaled["legs"][leg][key] == pytest.approx(1.3 * nominal["legs"][leg][key])
+        assert scaled["legs"][leg][mass_key] == pytest.approx(1.3 * nominal["legs"][leg][mass_key])
+    assert nominal["legs"]["LF"]["thigh_length_m"] == pytest.approx(0.35)
+    assert nominal["legs"]["LF"]["shank_length_m"] == pytest.approx(0.35)
+    # inertia is recomputed by the compiler, not left at the nominal link's
+    m0, m1 = f.model(f.nominal), f.model(design(f, **{param: 1.3}))
+    body = m0.body("LF_THIGH" if "thigh" in param else "LF_SHANK").id
+    assert m1.body_inertia[body][0] > 1.3 * m0.body_inertia[body][0]
+
+
+def test_gear_ratio_scales_torque_speed_and_armature():
+    f = factory()
+    g0 = describe(f.model(f.nominal))["joints"]
+    g = describe(f.model(design(f, knee_gear_ratio=10.0, hip_gear_ratio=7.0)))["joints"]
+    assert g0["LF_KFE"]["torque_limit_nm"] == pytest.approx(80.0)
+    assert g0["LF_KFE"]["speed_limit_rad_s"] == pytest.approx(7.5)
+    for joint, new, old in (("LF_KFE", 10.0, 8.0), ("RH_HFE", 7.0, 5.6), ("LH_HAA", 7.0, 5.6)):
+        r = new / old
+        assert g[joint]["torque_limit_nm"] == pytest.approx(r * g0[joint]["torque_limit_nm"])
+        assert g[joint]["speed_limit_rad_s"] == pytest.approx(g0[joint]["speed_limit_rad_s"] / r)
+        assert g[joint]["armature"] == pytest.approx(r**2 * g0[joint]["armature"])
+    # the armature reaches the compiled joint (mass matrix), not only the actuator table
+    m = f.model(design(f, knee_gear_ratio=10.0))
+    assert m.dof_armature[m.jnt_dofadr[m.joint("LF_KFE").id]] == pytest.approx(1.5e-4 * 10.0**2)
+
+
+@pytest.mark.parametrize("terrain", ["hills", "steps"])
+def test_terrain_roughness_grows_with_difficulty(terrain):
+    cls = get_registry().get("terrains", terrain).cls
+    roughness = []
+    for d in np.linspace(0.0, 1.0, 6):
+        h = cls().heights(d, (80, 80), 0.1, np.random.default_rng(4))
+        roughness.append(np.abs(np.diff(h, axis=0)).mean() + np.std(h))
+    assert roughness[0] == 0.0
+    assert all(b > a for a, b in zip(roughness, roughness[1:], strict=False)), roughness
+
+
+def test_presets_order_difficulty():
+    cls = get_registry().get("terrains", "hills").cls
+    d = [cls(cls.Config(preset=p)).difficulty for p in ("easy", "mid", "hard")]
+    assert d == sorted(d) and d[0] > 0
+
+
+def test_ik_follows_the_design_link_lengths():
+    f = factory()
+    m = f.model(design(f, thigh_length_scale=1.3, shank_length_scale=0.7))
+    legs = LegGeometry.from_models([m])
+    rng = np.random.default_rng(0)
+    q = np.array([0.1, 0.5, -1.0, -0.1, 0.3, -0.7, 0.2, -0.4, 0.9, 0.0, -0.6, 1.1])
+    q = (q + rng.uniform(-0.2, 0.2, 12)).reshape(1, 4, 3)
+    d = mujoco.MjData(m)
+    d.qpos[3] = 1.0
+    d.qpos[7:] = q.ravel()
+    mujoco.mj_kinematics(m, d)
+    feet = np.stack(
+        [d.xpos[m.body(f"{leg}_FOOT").id] - d.xpos[m.body(f"{leg}_HIP").id] for leg in LEGS]
+    )
+    np.testing.assert_allclose(legs.forward(q)[0], feet, atol=1e-9)
+    np.testing.assert_allclose(legs.inverse(legs.forward(q))[0], q[0], atol=1e-9)
+
+
+def make_env(num_envs=8, seed=0, designs=None, terrain="flat"):
+    return BatchEnv(
+        factory(terrain=terrain),
+        num_envs,
+        commands=CommandRanges(),
+        seed=seed,
+        designs=designs,
+        nthread=2,
+    )
+
+
+def rollout(env, steps, seed):
+    gen = torch.Generator().manual_seed(seed)
+    out = []
+    for _ in range(steps):
+        obs, rew, done, _ = env.step(torch.randn(env.num_envs, env.num_actions, generator=gen))
+        out.append((obs["policy"].clone(), rew.clone(), done.clone()))
+    return out
+
+
+def test_same_seed_same_rollout():
+    a = rollout(make_env(seed=5, terrain="hills"), 30, seed=1)
+    b = rollout(make_env(seed=5, terrain="hills"), 30, seed=1)
+    c = rollout(make_env(seed=6, terrain="hills"), 30, seed=1)
+    for (oa, ra, da), (ob, rb, db) in zip(a, b, strict=True):
+        assert torch.equal(oa, ob) and torch.equal(ra, rb) and torch.equal(da, db)
+    assert not torch.equal(a[-1][0], c[-1][0])
+
+
+def test_diverging_simulation_is_reset_and_counted():
+    env = make_env()
+    env.step(torch.zeros(8, env.num_actions))
+    env.qvel[3] = np.nan
+    obs, _, done, extras = env.step(torch.zeros(8, env.num_actions))
+    assert env.diverged_total == 1 and done[3] == 1.0 and extras["time_outs"][3] == 1.0
+    assert extras["log"]["/diverged"] == 1.0
+    assert torch.isfinite(obs["policy"]).all()
+    assert env.episode_length_buf[3] == 0 and env.episode_length_buf[2] == 2
+    obs, *_ = env.step(torch.zeros(8, env.num_actions))
+    assert torch.isfinite(obs["policy"]).all() and env.diverged_total == 1
+
+
+def test_base_on_the_ground_is_a_fall():
+    env = make_env()
+    env.qpos[0, 2] = 0.12  # base box on the floor
+    env.batch.forward()
+    _, _, done, extras = env.step(torch.zeros(8, env.num_actions))
+    assert done[0] == 1.0 and extras["fell"][0] and extras["time_outs"][0] == 0.0
+    assert not extras["fell"][1:].any()
+
+
+def test_random_policy_on_eight_designs():
+    f = factory()
+    grid = np.linspace(0.6, 1.4, 8)
+    designs = np.stack(
+        [
+            design(
+                f, thigh_length_scale=t, shank_length_scale=1.4 - t + 0.6, knee_gear_ratio=6 + i % 3
+            )
+            for i, t in enumerate(grid)
+        ]
+    )
+    env = BatchEnv(
+        f, 16, commands=CommandRanges(), designs=np.repeat(designs, 2, axis=0), seed=0, nthread=2
+    )
+    assert len({id(m) for m in env.models}) >= 8
+    masses = np.unique(np.round(env.total_mass, 6))
+    assert len(masses) == 8
+    obs = rollout(env, 40, seed=0)[-1][0]
+    assert obs.shape == (16, 129 + len(f.dims)) and torch.isfinite(obs).all()
+    np.testing.assert_allclose(obs[:, -len(f.dims) :].numpy(), env.design_unit, atol=1e-6)
+    s = env.signals
+    assert s["joint_torque_nm"].shape == (16, 12) and s["total_mass_kg"].shape == (16,)
+    for key in (
+        "vel_error_mps",
+        "yaw_rate_error_rad_s",
+        "joint_speed_rad_s",
+        "mech_power_w",
+        "base_speed_mps",
+    ):
+        assert np.isfinite(s[key]).all()
+    limits = env.limits[:, 0]  # torque limits follow each env's knee gear
+    assert len(np.unique(np.round(limits[:, 2], 6))) == 3
+
+
+def test_out_of_bounds_design_is_refused():
+    f = factory()
+    with pytest.raises(Exception, match=r"thigh_length_scale = 1.6 is outside its bounds"):
+        f.model(design(f, thigh_length_scale=1.6))
+
+
+def test_describe_cli_json():
+    r = run_cli("describe", "custom_quadruped", "--set", "shank_length_scale=0.8", "--json")
+    assert r.returncode == 0, r.stderr
+    info = json.loads(r.stdout)
+    assert info["legs"]["RH"]["shank_length_m"] == pytest.approx(0.28)
+    assert info["joints"]["LF_KFE"]["torque_limit_nm"] == pytest.approx(80.0)
+    assert {"total_mass_kg", "legs", "joints", "standing_height_m"} <= set(info)
+    assert set(info["joints"]["LF_HAA"]) >= {"torque_limit_nm", "speed_limit_rad_s", "armature"}
+    r = run_cli("describe", "custom_quadruped", "--set", "shank_length_scale=2")
+    assert r.returncode == 2 and "outside its bounds [0.6, 1.4]" in r.stderr
+    assert "Traceback" not in r.stderr
+
+
+def test_bench_env_cli_json():
+    r = run_cli(
+        "bench", "env", "--sims", "16", "--threads", "1", "--steps", "3", "--repeats", "1", "--json"
+    )
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["env_steps_per_s"] > 0 and out["physics_steps_per_s"] > 0
+    assert out["ratio"] == pytest.approx(out["env_steps_per_s"] / out["physics_steps_per_s"])
+
+
+def test_height_lookup_matches_the_simulated_heightfield():
+    f = factory(terrain="hills", difficulty=1.0, seed=2)
+    m = f.model(f.nominal)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    rng = np.random.default_rng(0)
+    xy = rng.uniform([-18, -6], [18, 6], (50, 2))  # the field is 40 m x 16 m
+    ground = m.geom("ground").id
+    for x, y in xy:
+        geomid = np.array([-1], dtype=np.int32)
+        dist = mujoco.mj_ray(
+            m, d, np.array([x, y, 5.0]), np.array([0, 0, -1.0]), None, 1, -1, geomid
+        )
+        assert geomid[0] == ground
+        # the lookup is bilinear, MuJoCo's surface two triangles per cell: both lie within
+        # the cell's corner heights, and the smooth part of the relief agrees
+        g = f.ground
+        col = int((x + g.size_m[0] / 2) / g.cell_m)
+        row = int((y + g.size_m[1] / 2) / g.cell_m)
+        corners = g.heights[row : row + 2, col : col + 2]
+        assert corners.min() - 1e-6 <= 5.0 - dist <= corners.max() + 1e-6
+        assert 5.0 - dist == pytest.approx(g.height_at(np.array([x, y])), abs=0.02)
+    assert np.ptp(f.ground.heights) > 0.1
