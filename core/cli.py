@@ -211,6 +211,72 @@ def bench_env_cmd(
         )
 
 
+def _experiment(file: Path):
+    from legforge.loader import load_experiment
+
+    try:
+        return load_experiment(file)
+    except UserError as exc:
+        fail(exc)
+
+
+@app.command()
+def train(
+    file: Path = typer.Argument(..., help="Experiment YAML file."),
+    mode: str = typer.Option(None, help="specialised, naive or meta (default: the file's)."),
+    out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
+    resume: Path = typer.Option(None, help="Continue the run in this folder."),
+):
+    """Train a policy (PPO from rsl-rl; MAML for meta), checkpointing as it goes."""
+    from legforge.live import TrainingView
+    from legforge.training import open_run
+    from legforge.training import train as run_training
+
+    exp = _experiment(file)
+    mode = mode or exp.training.mode
+    try:
+        run_dir, payload = open_run(exp, mode, file, out, resume)
+        console.print(f"training [bold]{mode}[/] policy, run folder {run_dir}")
+        with TrainingView(console, mode) as view:
+            last = run_training(exp, mode, run_dir, resume=payload, progress=view.update)
+    except UserError as exc:
+        fail(exc)
+    console.print(f"done: {last}")
+
+
+@app.command()
+def evaluate(
+    policy: str = typer.Option(..., help="Checkpoint path, run folder or shipped policy name."),
+    robot: str = typer.Option(None, help="Robot (must be the policy's)."),
+    sets: list[str] = typer.Option([], "--set", help="Design parameter NAME=VALUE (repeat)."),
+    terrain: str = typer.Option(None, help="NAME[:PRESET], e.g. hills:mid (default: policy's)."),
+    adapt: int = typer.Option(0, help="Also evaluate after this many adaptation updates."),
+    episodes: int = typer.Option(100, help="Episodes (one per simulation)."),
+    seconds: float = typer.Option(20.0, help="Episode length, s."),
+    seed: int = typer.Option(0, help="Seed of commands, terrain and resets."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """Reward, velocity tracking error and fall rate of a policy on one design."""
+    from legforge.evaluation import evaluate_command
+
+    try:
+        result = evaluate_command(policy, robot, sets, terrain, adapt, episodes, seconds, seed)
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(result, indent=2))
+        return
+    table = Table("policy", "mean reward", "vel error m/s", "fall rate", title=result["policy"])
+    rows = [("as trained", result)]
+    if "adapted" in result:
+        rows.append((f"adapted ({adapt} updates)", result["adapted"]))
+    for label, r in rows:
+        table.add_row(
+            label, f"{r['mean_reward']:.3f}", f"{r['vel_error_mps']:.3f}", f"{r['fall_rate']:.1%}"
+        )
+    console.print(table)
+
+
 def main() -> None:
     try:
         app()

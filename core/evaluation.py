@@ -1,0 +1,48 @@
+"""``legforge evaluate``: a policy on one design, before and after adaptation."""
+
+from __future__ import annotations
+
+from legforge.adaptation import Adapter, evaluate_policy
+from legforge.builders import model_factory, parse_sets
+from legforge.env import BatchEnv
+from legforge.errors import UserError
+from legforge.learning import Learner, resolve_device
+from legforge.policy import design_with, load_policy, with_terrain
+
+
+def evaluate_command(policy_name, robot, sets, terrain, adapt, episodes, seconds, seed) -> dict:
+    policy = load_policy(policy_name)
+    exp = with_terrain(policy.experiment, terrain)
+    if robot is not None and robot != exp.robot.type:
+        raise UserError(
+            f"--robot {robot}: policy {policy.path} was trained for robot '{exp.robot.type}' "
+            f"(its design vector is part of the observation)."
+        )
+    if episodes < 1 or seconds <= 0:
+        raise UserError("--episodes must be at least 1 and --seconds positive.")
+    factory = model_factory(exp)
+    design = design_with(factory.dims, parse_sets(sets, factory.dims, exp.robot.type))
+    device = resolve_device(exp.training.device)
+    commands = exp.evaluation.commands
+    env = BatchEnv(factory, episodes, commands=commands, seed=seed, episode_s=seconds)
+    learner = Learner(env, exp.training, steps=1, device=device)
+    learner.load(policy.weights, optimizer=False)
+    max_steps = env.max_episode_length
+    result = {
+        "policy": policy.path,
+        "robot": exp.robot.type,
+        "terrain": exp.terrain.type,
+        "design": dict(zip([d.name for d in factory.dims], design.tolist(), strict=True)),
+        **evaluate_policy(learner, env, design, max_steps=max_steps, seed=seed),
+    }
+    if adapt > 0:
+        adaptation = exp.adaptation.model_copy(update={"updates": adapt})
+        adapter = Adapter(factory, exp.training, adaptation, commands, seed=seed, device=device)
+        adapted, stats = adapter.adapt(policy.weights, design)
+        learner.load(adapted, optimizer=False)
+        result["adapted"] = {
+            **evaluate_policy(learner, env, design, max_steps=max_steps, seed=seed),
+            "updates": adapt,
+            "adaptation_reward": [s.mean_reward for s in stats],
+        }
+    return result

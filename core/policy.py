@@ -1,0 +1,59 @@
+"""A trained policy as a user addresses it: its checkpoint and the experiment it came from."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydantic import ValidationError
+
+from legforge.checkpoints import load_checkpoint
+from legforge.config import experiment_model
+from legforge.errors import UserError
+
+
+@dataclass
+class Policy:
+    payload: dict
+    experiment: object  # the Experiment the policy was trained with
+
+    @property
+    def weights(self) -> dict:
+        return {"actor": self.payload["actor"], "critic": self.payload["critic"]}
+
+    @property
+    def path(self) -> str:
+        return self.payload["path"]
+
+
+def load_policy(name_or_path) -> Policy:
+    payload = load_checkpoint(name_or_path)
+    try:
+        exp = experiment_model().model_validate(payload["experiment"])
+    except ValidationError as exc:
+        raise UserError(
+            f"{payload['path']}: its experiment no longer validates with the installed plugins "
+            f"({exc.error_count()} errors, first: {exc.errors()[0]['msg']})."
+        ) from None
+    return Policy(payload, exp)
+
+
+def with_terrain(exp, spec: str | None):
+    """The experiment with its terrain replaced by ``NAME[:PRESET]``."""
+    if not spec:
+        return exp
+    name, _, preset = spec.partition(":")
+    data = exp.model_dump(mode="json")
+    data["terrain"] = {"type": name, **({"preset": preset} if preset else {})}
+    try:
+        return experiment_model().model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        raise UserError(
+            f"--terrain {spec}: {err['msg']}. Write NAME or NAME:PRESET with a preset easy, "
+            f"mid or hard (terrains: {', '.join(sorted(exp.registry.kinds['terrains']))})."
+        ) from None
+
+
+def design_with(dims, values: dict[str, float]) -> np.ndarray:
+    return np.array([values.get(d.name, d.nominal) for d in dims])

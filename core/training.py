@@ -1,0 +1,250 @@
+"""``legforge train``: specialised, naive and meta-trained (first-order MAML) policies.
+
+- specialised: PPO on the nominal design;
+- naive: PPO with each environment's design drawn uniformly from the design space,
+  drawn anew every ``episode`` worth of iterations (so episodes are not cut short);
+- meta: each outer update samples M designs; for each, from theta, take the inner PPO
+  update(s) to theta_i' (a fresh Adam, as adaptation does), collect fresh rollouts with
+  theta_i' and take one more PPO update to theta_i''; theta moves by beta times the mean of
+  (theta_i'' - theta_i'): the post-adaptation PPO step, computed at theta_i', applied to
+  theta (first-order MAML). Normaliser statistics are taken from the last task.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+import yaml
+
+from legforge.builders import model_factory
+from legforge.checkpoints import load_checkpoint, save_checkpoint
+from legforge.env import BatchEnv
+from legforge.errors import UserError
+from legforge.learning import Learner, Stats, parameter_names, resolve_device
+
+MODES = ("specialised", "naive", "meta")
+CURRICULUM_LEVELS = 10
+
+
+@dataclass
+class IterationReport:
+    iteration: int
+    total: int
+    stats: Stats
+    wall_s: float
+    elapsed_s: float
+
+
+def sample_designs(factory, rng: np.random.Generator, n: int) -> np.ndarray:
+    low = np.array([d.low for d in factory.dims])
+    high = np.array([d.high for d in factory.dims])
+    return rng.uniform(low, high, (n, len(factory.dims)))
+
+
+def experiment_dict(exp) -> dict:
+    return exp.model_dump(mode="json")
+
+
+class Trainer:
+    def __init__(self, exp, mode: str, run_dir: Path, *, resume: dict | None = None):
+        if mode not in MODES:
+            raise UserError(f"--mode {mode}: choose one of {', '.join(MODES)}.")
+        self.exp, self.mode, self.run_dir = exp, mode, Path(run_dir)
+        t = exp.training
+        self.device = resolve_device(t.device)
+        levels = 0 if exp.terrain.type == "flat" else CURRICULUM_LEVELS
+        self.factory = model_factory(exp, curriculum_levels=levels)
+        self.rng = np.random.default_rng(exp.seed)
+        torch.manual_seed(exp.seed)
+        self.env = BatchEnv(
+            self.factory, t.num_envs, commands=t.commands, seed=exp.seed, curriculum=levels > 0
+        )
+        self.learner = Learner(self.env, t, t.steps_per_env, device=self.device)
+        self.iteration = 0
+        self.samples = 0
+        if mode == "naive":
+            self.env.set_designs(sample_designs(self.factory, self.rng, t.num_envs))
+            self.learner.refresh_obs()
+        if resume is not None:
+            self._restore(resume)
+
+    # --- one iteration per mode -------------------------------------------------------
+
+    def _plain_iteration(self) -> Stats:
+        t = self.exp.training
+        per_episode = max(1, self.env.max_episode_length // t.steps_per_env)
+        if self.mode == "naive" and self.iteration > 0 and self.iteration % per_episode == 0:
+            self.env.set_designs(sample_designs(self.factory, self.rng, t.num_envs))
+            self.learner.refresh_obs()
+        return self.learner.iteration()
+
+    def _meta_iteration(self) -> Stats:
+        t, meta = self.exp.training, self.exp.training.meta
+        learner = self.learner
+        theta = learner.state()
+        names = parameter_names(learner)
+        deltas = {
+            part: {k: torch.zeros_like(theta[part][k]) for k in names[part]}
+            for part in ("actor", "critic")
+        }
+        total = Stats()
+        for design in sample_designs(self.factory, self.rng, meta.meta_batch):
+            self.env.set_designs(np.tile(design, (t.num_envs, 1)))
+            learner.refresh_obs()
+            learner.load(theta, optimizer=False)
+            learner.reset_optimizer()
+            learner.set_learning_rate(meta.inner_learning_rate)
+            for _ in range(meta.inner_steps):
+                _accumulate(total, learner.iteration())
+            adapted = learner.state()
+            learner.set_learning_rate(t.learning_rate)
+            _accumulate(total, learner.iteration())  # post-adaptation rollout and PPO step
+            post = learner.state()
+            for part in ("actor", "critic"):
+                for k in names[part]:
+                    deltas[part][k] += (post[part][k] - adapted[part][k]) / meta.meta_batch
+        new = learner.state()  # normaliser buffers from the last task
+        for part in ("actor", "critic"):
+            for k in names[part]:
+                new[part][k] = theta[part][k] + meta.outer_step * deltas[part][k]
+        learner.load(new, optimizer=False)
+        return _mean(total, parts=meta.meta_batch * (meta.inner_steps + 1))
+
+    def step(self) -> Stats:
+        stats = self._meta_iteration() if self.mode == "meta" else self._plain_iteration()
+        self.iteration += 1
+        self.samples += stats.samples
+        return stats
+
+    # --- checkpoints ------------------------------------------------------------------
+
+    def payload(self) -> dict:
+        state = self.learner.state()
+        return {
+            "mode": self.mode,
+            "iteration": self.iteration,
+            "samples": self.samples,
+            "actor": state["actor"],
+            "critic": state["critic"],
+            "optimizer": state["optimizer"],
+            "experiment": experiment_dict(self.exp),
+            "design_space": [
+                {"name": d.name, "low": d.low, "high": d.high, "nominal": d.nominal}
+                for d in self.factory.dims
+            ],
+            "rng": {
+                "numpy": self.rng.bit_generator.state,
+                "env": self.env.rng.bit_generator.state,
+                "torch": torch.get_rng_state(),
+            },
+        }
+
+    def save(self) -> Path:
+        ckpt = self.run_dir / "checkpoints"
+        save_checkpoint(ckpt / f"model_{self.iteration}.pt", self.payload())
+        save_checkpoint(ckpt / "last.pt", self.payload())
+        return ckpt / "last.pt"
+
+    def _restore(self, payload: dict) -> None:
+        self.learner.load({k: payload[k] for k in ("actor", "critic", "optimizer")})
+        self.iteration, self.samples = int(payload["iteration"]), int(payload["samples"])
+        self.rng.bit_generator.state = payload["rng"]["numpy"]
+        self.env.rng.bit_generator.state = payload["rng"]["env"]
+        torch.set_rng_state(payload["rng"]["torch"])
+        if self.mode == "naive":
+            self.env.set_designs(sample_designs(self.factory, self.rng, self.env.num_envs))
+        self.learner.refresh_obs()
+
+
+def _accumulate(total: Stats, s: Stats) -> None:
+    total.samples += s.samples
+    total.mean_reward += s.mean_reward
+    total.vel_error_mps += s.vel_error_mps
+    total.episodes += s.episodes
+    total.falls += s.falls
+    total.sim_s += s.sim_s
+    total.policy_s += s.policy_s
+    total.update_s += s.update_s
+    for k, v in s.losses.items():
+        total.losses[k] = total.losses.get(k, 0.0) + v
+
+
+def _mean(total: Stats, parts: int) -> Stats:
+    total.mean_reward /= parts
+    total.vel_error_mps /= parts
+    total.losses = {k: v / parts for k, v in total.losses.items()}
+    return total
+
+
+def open_run(exp, mode: str, source: Path, out: Path | None, resume: Path | None):
+    """The run folder and, when resuming, its last checkpoint (refused if it differs)."""
+    if resume is not None:
+        run_dir = Path(resume).expanduser()
+        payload = load_checkpoint(run_dir / "checkpoints" / "last.pt")
+        if payload["mode"] != mode:
+            raise UserError(
+                f"--resume {run_dir}: that run trains mode '{payload['mode']}', not '{mode}'."
+            )
+        saved = payload["experiment"]
+        now = experiment_dict(exp)
+        if saved != now:
+            diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
+            raise UserError(
+                f"--resume {run_dir}: the run was made from a different experiment "
+                f"(sections that differ: {', '.join(diff)}). Resume with the same file."
+            )
+        return run_dir, payload
+    if out is None:
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        name = exp.output.name or f"{Path(source).stem}-{mode}-{stamp}"
+        out = Path(exp.output.dir).expanduser() / name
+    out = Path(out).expanduser()
+    if (out / "checkpoints" / "last.pt").exists():
+        raise UserError(f"{out} already holds a training run; use --resume {out} or another --out.")
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "config.yaml").write_text(yaml.safe_dump(experiment_dict(exp), sort_keys=False))
+    return out, None
+
+
+def train(exp, mode: str, run_dir: Path, resume: dict | None = None, progress=None) -> Path:
+    """Train to ``exp.training.iterations``, checkpointing; returns the last checkpoint."""
+    trainer = Trainer(exp, mode, run_dir, resume=resume)
+    from torch.utils.tensorboard import SummaryWriter
+
+    writer = SummaryWriter(str(Path(run_dir) / "tb"))
+    log = (Path(run_dir) / "train.jsonl").open("a")
+    total = exp.training.iterations
+    start = time.perf_counter()
+    try:
+        while trainer.iteration < total:
+            t0 = time.perf_counter()
+            stats = trainer.step()
+            wall = time.perf_counter() - t0
+            row = {
+                "iteration": trainer.iteration,
+                "samples_total": trainer.samples,
+                "wall_s": wall,
+                **stats.as_dict(),
+            }
+            log.write(json.dumps(row) + "\n")
+            log.flush()
+            for key, value in row.items():
+                if isinstance(value, int | float) and key != "iteration":
+                    writer.add_scalar(f"train/{key}", value, trainer.iteration)
+            if trainer.iteration % exp.training.checkpoint_every == 0 or trainer.iteration == total:
+                trainer.save()
+            if progress is not None:
+                progress(
+                    IterationReport(
+                        trainer.iteration, total, stats, wall, time.perf_counter() - start
+                    )
+                )
+    finally:
+        writer.close()
+        log.close()
+    return Path(run_dir) / "checkpoints" / "last.pt"

@@ -1,0 +1,188 @@
+import json
+
+import numpy as np
+import pytest
+import torch
+import yaml
+
+from legforge.adaptation import Adapter, evaluate_policy
+from legforge.builders import model_factory
+from legforge.checkpoints import load_checkpoint
+from legforge.env import BatchEnv
+from legforge.errors import UserError
+from legforge.learning import Learner
+from legforge.loader import load_experiment
+from legforge.training import Trainer, open_run, train
+
+from .conftest import run_cli
+
+TINY = {
+    "robot": {
+        "type": "custom_quadruped",
+        "design": [{"type": "thigh_length_scale"}, {"type": "shank_length_scale"}],
+    },
+    "terrain": {"type": "flat"},
+    "objective": {"type": "C_v"},
+    "training": {
+        "iterations": 2,
+        "num_envs": 24,
+        "steps_per_env": 12,
+        "num_mini_batches": 2,
+        "num_learning_epochs": 2,
+        "hidden_dims": [32, 32],
+        "checkpoint_every": 1,
+        "meta": {"meta_batch": 2},
+    },
+    "adaptation": {"updates": 2, "steps_per_env": 12, "num_envs": 24},
+    "seed": 3,
+}
+
+
+@pytest.fixture
+def tiny(tmp_path):
+    def make(**changes):
+        data = json.loads(json.dumps(TINY))
+        for key, value in changes.items():
+            data[key] = {**data.get(key, {}), **value} if isinstance(value, dict) else value
+        path = tmp_path / "tiny.yaml"
+        path.write_text(yaml.safe_dump(data))
+        return path, load_experiment(path)
+
+    return make
+
+
+@pytest.mark.parametrize("mode", ["specialised", "naive", "meta"])
+def test_each_mode_trains_and_checkpoints(mode, tiny, tmp_path):
+    path, exp = tiny()
+    run_dir, _ = open_run(exp, mode, path, tmp_path / "run", None)
+    last = train(exp, mode, run_dir)
+    payload = load_checkpoint(last)
+    assert payload["iteration"] == 2 and payload["mode"] == mode
+    assert payload["samples"] > 0
+    rows = [json.loads(line) for line in (run_dir / "train.jsonl").read_text().splitlines()]
+    assert [r["iteration"] for r in rows] == [1, 2]
+    assert all(np.isfinite(r["mean_reward"]) for r in rows)
+    assert (run_dir / "checkpoints" / "model_1.pt").exists()
+    assert any((run_dir / "tb").iterdir())
+
+
+def test_meta_update_moves_theta_by_the_post_adaptation_step(tiny, tmp_path):
+    _, exp = tiny(training={"meta": {"meta_batch": 2, "outer_step": 0.5}})
+    trainer = Trainer(exp, "meta", tmp_path)
+    before = trainer.learner.state()
+    trainer.step()
+    after = trainer.learner.state()
+    changed = [
+        k
+        for k, v in before["actor"].items()
+        if "normalizer" not in k and not torch.equal(v, after["actor"][k])
+    ]
+    assert changed, "the outer update left every actor parameter unchanged"
+
+
+def test_resume_continues_from_the_saved_iteration_with_identical_weights(tiny, tmp_path):
+    path, exp = tiny()
+    run_dir, _ = open_run(exp, "naive", path, tmp_path / "run", None)
+    train(exp, "naive", run_dir)
+    saved = load_checkpoint(run_dir / "checkpoints" / "last.pt")
+    path, longer = tiny(training={**TINY["training"], "iterations": 4})
+    with pytest.raises(UserError, match="different experiment"):
+        open_run(longer, "naive", path, None, run_dir)
+    # the same experiment resumes: weights equal the checkpoint's, iterations continue
+    _, same = tiny()
+    run_dir2, payload = open_run(same, "naive", path, None, run_dir)
+    trainer = Trainer(same, "naive", run_dir2, resume=payload)
+    assert trainer.iteration == 2
+    for key, value in saved["actor"].items():
+        assert torch.equal(trainer.learner.state()["actor"][key], value)
+    trainer.step()
+    assert trainer.iteration == 3
+    with pytest.raises(UserError, match="mode 'naive', not 'meta'"):
+        open_run(same, "meta", path, None, run_dir)
+
+
+def test_cli_resume_after_training_finishes_the_plan(tiny, tmp_path):
+    path, _ = tiny()
+    run = tmp_path / "cli-run"
+    r = run_cli("train", path, "--mode", "specialised", "--out", run)
+    assert r.returncode == 0, r.stderr
+    r = run_cli("train", path, "--mode", "specialised", "--resume", run)
+    assert r.returncode == 0, r.stderr
+    assert load_checkpoint(run)["iteration"] == 2
+    r = run_cli("train", path, "--mode", "specialised", "--out", run)
+    assert r.returncode == 2 and "already holds a training run" in r.stderr
+
+
+def test_adaptation_improves_a_mismatched_design(tiny, tmp_path):
+    """A policy trained on long legs, adapted to short ones, walks them better."""
+    _, exp = tiny(
+        robot={
+            "type": "custom_quadruped",
+            "design": [
+                {"type": "thigh_length_scale", "nominal": 1.3},
+                {"type": "shank_length_scale", "nominal": 1.3},
+            ],
+        },
+        training={
+            **TINY["training"],
+            "num_envs": 64,
+            "steps_per_env": 24,
+            "hidden_dims": [64, 64],
+            "num_mini_batches": 4,
+            "num_learning_epochs": 4,
+        },
+        adaptation={"updates": 6, "steps_per_env": 24, "num_envs": 64},
+    )
+    trainer = Trainer(exp, "specialised", tmp_path)
+    for _ in range(6):
+        trainer.step()
+    weights = trainer.learner.state()
+    factory = model_factory(exp)
+    mismatched = np.array([0.6, 0.6])
+    adapter = Adapter(factory, exp.training, exp.adaptation, exp.evaluation.commands, seed=0)
+    adapted, stats = adapter.adapt(weights, mismatched)
+    changed = sum(
+        not torch.equal(weights["actor"][k], adapted["actor"][k]) for k in weights["actor"]
+    )
+    assert changed > 0 and len(stats) == 6
+    env = BatchEnv(factory, 48, commands=exp.evaluation.commands, seed=7, episode_s=4.0)
+    learner = Learner(env, exp.training, steps=1)
+    learner.load(weights, optimizer=False)
+    before = evaluate_policy(learner, env, mismatched, max_steps=env.max_episode_length, seed=7)
+    learner.load(adapted, optimizer=False)
+    after = evaluate_policy(learner, env, mismatched, max_steps=env.max_episode_length, seed=7)
+    assert after["mean_reward"] > before["mean_reward"] + 0.005, (before, after)
+
+
+def test_evaluate_cli_json_and_bad_checkpoints(tiny, tmp_path):
+    path, exp = tiny()
+    run_dir, _ = open_run(exp, "specialised", path, tmp_path / "run", None)
+    train(exp, "specialised", run_dir)
+    r = run_cli(
+        "evaluate",
+        "--policy",
+        run_dir,
+        "--robot",
+        "custom_quadruped",
+        "--set",
+        "thigh_length_scale=0.8",
+        "--episodes",
+        "8",
+        "--seconds",
+        "1",
+        "--adapt",
+        "1",
+        "--json",
+    )
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    for key in ("mean_reward", "vel_error_mps", "fall_rate"):
+        assert key in out and key in out["adapted"]
+    corrupt = tmp_path / "corrupt.pt"
+    corrupt.write_bytes((run_dir / "checkpoints" / "last.pt").read_bytes()[:200])
+    for bad in (corrupt, tmp_path / "missing.pt"):
+        r = run_cli("evaluate", "--policy", bad, "--episodes", "2")
+        assert r.returncode == 2 and "Traceback" not in r.stderr
+        assert str(bad) in r.stderr
+    r = run_cli("evaluate", "--policy", run_dir, "--robot", "anymal_b")
+    assert r.returncode == 2 and "trained for robot 'custom_quadruped'" in r.stderr
