@@ -95,3 +95,61 @@ def bench_env(
         "at": {"num_sims": head["num_sims"], "threads": head["threads"]},
         "rows": rows,
     }
+
+
+def bench_train(exp, iterations: int = 3, repeats: int = 3, progress=None) -> dict:
+    """Training samples/s (naive PPO and meta) with the sim / policy / update split, the
+    environment's own steps/s at the same size, and the wall time of one adaptation."""
+    import tempfile
+
+    from legforge.adaptation import Adapter
+    from legforge.builders import model_factory
+    from legforge.training import Trainer
+
+    out: dict = {
+        "num_envs": exp.training.num_envs,
+        "steps_per_env": exp.training.steps_per_env,
+        "hidden_dims": exp.training.hidden_dims,
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        for mode in ("naive", "meta"):
+            trainer = Trainer(exp, mode, tmp)
+            trainer.step()  # warm-up
+            runs = []
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                parts = {"samples": 0, "sim_s": 0.0, "policy_s": 0.0, "update_s": 0.0}
+                for _ in range(iterations if mode == "naive" else 1):
+                    s = trainer.step()
+                    for k in parts:
+                        parts[k] += getattr(s, k)
+                wall = time.perf_counter() - t0
+                runs.append({**parts, "wall_s": wall, "samples_per_s": parts["samples"] / wall})
+            best = sorted(runs, key=lambda r: r["samples_per_s"])[len(runs) // 2]
+            out[mode] = best
+            if progress:
+                progress(mode, best)
+            if mode == "naive":
+                rng = np.random.default_rng(0)
+                rates = [
+                    bench_env_once(trainer.env, exp.training.steps_per_env, rng)[0]
+                    for _ in range(repeats)
+                ]
+                out["env_steps_per_s"] = statistics.median(rates)
+        a = exp.adaptation
+        adapter = Adapter(model_factory(exp), exp.training, a, exp.evaluation.commands)
+        weights = adapter.learner.state()
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            adapter.adapt(weights, [d.nominal for d in adapter.env.factory.dims])
+            times.append(time.perf_counter() - t0)
+        out["adaptation"] = {
+            "updates": a.updates,
+            "steps_per_env": a.steps_per_env,
+            "num_envs": a.num_envs,
+            "wall_s": statistics.median(times),
+        }
+    for mode in ("naive", "meta"):
+        out[mode]["ratio_to_env"] = out[mode]["samples_per_s"] / out["env_steps_per_s"]
+    return out

@@ -211,6 +211,135 @@ def bench_env_cmd(
         )
 
 
+@bench_app.command("train")
+def bench_train_cmd(
+    file: Path = typer.Argument(None, help="Experiment file (default: paper settings, flat)."),
+    iterations: int = typer.Option(3, help="PPO iterations per naive repeat."),
+    repeats: int = typer.Option(3, help="Repeats (the median is reported)."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """Training samples/s (naive, meta) split into sim / policy / update; one adaptation's time."""
+    from legforge.bench import bench_train
+    from legforge.config import experiment_model
+
+    if file is not None:
+        exp = _experiment(file)
+    else:
+        exp = experiment_model().model_validate(
+            {
+                "robot": {
+                    "type": "custom_quadruped",
+                    "design": [{"type": "thigh_length_scale"}, {"type": "shank_length_scale"}],
+                },
+                "terrain": {"type": "flat"},
+                "objective": {"type": "C_v"},
+            }
+        )
+
+    def show(mode, r):
+        if not as_json:
+            busy = r["sim_s"] + r["policy_s"] + r["update_s"]
+            console.print(
+                f"{mode:5s}: {r['samples_per_s']:7.0f} samples/s; sim {r['sim_s'] / busy:.0%}, "
+                f"policy {r['policy_s'] / busy:.0%}, update {r['update_s'] / busy:.0%}"
+            )
+
+    try:
+        result = bench_train(exp, iterations, repeats, progress=show)
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(result, indent=2))
+        return
+    a = result["adaptation"]
+    console.print(
+        f"env alone: {result['env_steps_per_s']:.0f} steps/s at {result['num_envs']} sims; "
+        f"naive training {result['naive']['ratio_to_env']:.0%} of it, "
+        f"meta {result['meta']['ratio_to_env']:.0%}\n"
+        f"one adaptation (U={a['updates']}, T={a['steps_per_env']}, N={a['num_envs']}): "
+        f"{a['wall_s']:.1f} s"
+    )
+
+
+@app.command()
+def render(
+    policy: str = typer.Option(..., help="Checkpoint path, run folder or shipped policy name."),
+    robot: str = typer.Option(None, help="Robot (must be the policy's)."),
+    sets: list[str] = typer.Option([], "--set", help="Design parameter NAME=VALUE (repeat)."),
+    out: Path = typer.Option(..., help="Output GIF file."),
+    seconds: float = typer.Option(4.0, help="Clip length, s."),
+    speed: float = typer.Option(0.6, help="Forward command, m/s."),
+):
+    """Render a short clip of a design walking (offscreen, MuJoCo with EGL)."""
+    from legforge.builders import parse_sets
+    from legforge.policy import design_with, load_policy
+    from legforge.render import render_gif
+
+    try:
+        pol = load_policy(policy)
+        if robot is not None and robot != pol.experiment.robot.type:
+            raise UserError(f"--robot {robot}: the policy is for '{pol.experiment.robot.type}'.")
+        from legforge.builders import design_dims
+
+        dims = design_dims(pol.experiment)
+        design = design_with(dims, parse_sets(sets, dims, pol.experiment.robot.type))
+        path = render_gif(pol, design, out, seconds=seconds, command=(speed, 0.0, 0.0))
+    except UserError as exc:
+        fail(exc)
+    console.print(f"wrote {path}")
+
+
+@app.command()
+def compare(
+    file: Path = typer.Argument(..., help="Experiment file with a compare: section."),
+    out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
+):
+    """Meta vs naive (before and after adaptation) on a grid; meta vs specialised."""
+    import time
+
+    from legforge.compare import run_compare
+
+    exp = _experiment(file)
+    out = out or Path(exp.output.dir).expanduser() / (
+        exp.output.name or f"{file.stem}-compare-{time.strftime('%Y%m%d-%H%M%S')}"
+    )
+
+    def show(i, n, row):
+        console.print(
+            f"[{i}/{n}] design {row['design']}: naive {row['naive']['mean_reward']:.3f} -> "
+            f"{row['naive_adapted']['mean_reward']:.3f}, meta {row['meta']['mean_reward']:.3f} "
+            f"-> {row['meta_adapted']['mean_reward']:.3f}",
+            highlight=False,
+        )
+
+    try:
+        result = run_compare(exp, out, progress=show)
+    except UserError as exc:
+        fail(exc)
+    table = Table(
+        "design", "naive", "naive adapted", "meta", "meta adapted", title="mean reward per step"
+    )
+    for row in result["grid"]:
+        table.add_row(
+            ", ".join(f"{v:.2f}" for v in row["design"]),
+            *(
+                f"{row[k]['mean_reward']:.3f}"
+                for k in ("naive", "naive_adapted", "meta", "meta_adapted")
+            ),
+        )
+    console.print(table)
+    for s in result["specialised"]:
+        console.print(
+            f"at {s['design']}: specialised {s['specialised']['mean_reward']:.3f}, "
+            f"meta adapted {s['meta_adapted']['mean_reward']:.3f}",
+            highlight=False,
+        )
+    console.print(
+        f"meta beats naive after adaptation at "
+        f"{result['meta_beats_naive_after_adaptation']} designs; results in {out}"
+    )
+
+
 def _experiment(file: Path):
     from legforge.loader import load_experiment
 

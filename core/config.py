@@ -83,6 +83,24 @@ class EvaluationConfig(Section):
     commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
 
 
+class CompareConfig(Section):
+    """``legforge compare``: meta versus naive over a grid, and versus specialised policies."""
+
+    meta: str | None = Field(
+        None, description="Meta-policy: shipped name, checkpoint or run folder."
+    )
+    naive: str | None = Field(
+        None, description="Naive policy: shipped name, checkpoint or run folder."
+    )
+    specialised: list[str] = Field(
+        default_factory=list,
+        description="Specialised policies (each trained on its experiment's nominal design).",
+    )
+    grid: int = Field(5, ge=2, description="Grid points per design parameter (2-D spaces).")
+    episodes: int = Field(50, ge=1, description="Episodes per evaluation (one per simulation).")
+    seconds: float = Field(20.0, gt=0, description="Episode length, s.")
+
+
 class OutputConfig(Section):
     """Where a run's folder is made."""
 
@@ -107,6 +125,9 @@ class ExperimentBase(Section):
         default_factory=EvaluationConfig, description="Scoring of a candidate design."
     )
     output: OutputConfig = Field(default_factory=OutputConfig, description="Run folder.")
+    compare: CompareConfig = Field(
+        default_factory=CompareConfig, description="Policies for legforge compare."
+    )
 
     @model_validator(mode="before")
     @classmethod

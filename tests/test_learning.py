@@ -186,3 +186,48 @@ def test_evaluate_cli_json_and_bad_checkpoints(tiny, tmp_path):
         assert str(bad) in r.stderr
     r = run_cli("evaluate", "--policy", run_dir, "--robot", "anymal_b")
     assert r.returncode == 2 and "trained for robot 'custom_quadruped'" in r.stderr
+
+
+def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
+    runs = {}
+    for mode in ("naive", "meta", "specialised"):
+        path, exp = tiny(training={**TINY["training"], "iterations": 1})
+        runs[mode], _ = open_run(exp, mode, path, tmp_path / mode, None)
+        train(exp, mode, runs[mode])
+    path, exp = tiny(
+        adaptation={"updates": 1, "steps_per_env": 8, "num_envs": 12},
+        compare={
+            "meta": str(runs["meta"]),
+            "naive": str(runs["naive"]),
+            "specialised": [str(runs["specialised"])],
+            "grid": 2,
+            "episodes": 3,
+            "seconds": 0.3,
+        },
+    )
+    out = tmp_path / "cmp"
+    r = run_cli("compare", path, "--out", out)
+    assert r.returncode == 0, r.stderr
+    result = json.loads((out / "compare.json").read_text())
+    assert len(result["grid"]) == 4 and len(result["specialised"]) == 1
+    for row in result["grid"]:
+        assert {"naive", "naive_adapted", "meta", "meta_adapted"} <= set(row)
+    assert (out / "compare.png").stat().st_size > 1000
+    gif = tmp_path / "clip.gif"
+    r = run_cli(
+        "render",
+        "--policy",
+        runs["meta"],
+        "--set",
+        "shank_length_scale=0.7",
+        "--out",
+        gif,
+        "--seconds",
+        "0.4",
+    )
+    assert r.returncode == 0, r.stderr
+    import imageio.v2 as imageio
+
+    frames = imageio.mimread(gif)
+    assert len(frames) >= 5 and frames[0].shape[2] in (3, 4)
+    assert np.ptp(np.asarray(frames[0], float)) > 0  # not a blank image
