@@ -37,7 +37,7 @@ class Adapter:
     def adapt(self, weights: dict, design, updates: int | None = None) -> tuple[dict, list[Stats]]:
         updates = self.adaptation.updates if updates is None else updates
         n = self.env.num_envs
-        self.env.rng = np.random.default_rng(self.seed)
+        self.env.reseed(self.seed)
         torch.manual_seed(self.seed)
         self.env.set_designs(np.tile(np.asarray(design, float), (n, 1)))
         self.learner.load(weights, optimizer=False)
@@ -56,7 +56,7 @@ def evaluate_policy(
     Returns mean reward per step, mean velocity tracking error (m/s), fall rate.
     """
     n = env.num_envs
-    env.rng = np.random.default_rng(seed)
+    env.reseed(seed)
     env.set_designs(np.tile(np.asarray(design, float), (n, 1)))
     obs = env.get_observations()
     alive = np.ones(n, dtype=bool)

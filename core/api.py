@@ -36,6 +36,13 @@ class Plugin(abc.ABC):
     def __init__(self, config: PluginConfig | None = None):
         self.config = config if config is not None else self.Config()
 
+    def __getstate__(self):
+        # Section models are built at run time from the registry and cannot be pickled by
+        # reference; a pickled plugin (an optimiser's saved state) carries its config as data.
+        state = self.__dict__.copy()
+        state["config"] = self.config.model_dump(mode="json")
+        return state
+
     @classmethod
     def description(cls) -> str:
         """First line of the class's own docstring (not inherited)."""

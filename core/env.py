@@ -56,6 +56,7 @@ class BatchEnv(VecEnv):
         seed: int = 0,
         designs: np.ndarray | None = None,
         curriculum: bool = False,
+        groups: int = 1,
         episode_s: float = 20.0,
         substeps: int = 4,
         nthread: int = 0,
@@ -65,7 +66,10 @@ class BatchEnv(VecEnv):
     ):
         self.factory, self.num_envs, self.commands = factory, num_envs, commands
         self.ground = factory.ground
-        self.rng = np.random.default_rng(seed)
+        if num_envs % groups:
+            raise ValueError(f"{num_envs} environments do not split into {groups} groups")
+        self.group_size = num_envs // groups
+        self.reseed(seed)
         self.curriculum, self.substeps, self.device = curriculum, substeps, device
         self.num_actions = NUM_ACTIONS
         self.cfg = {"episode_s": episode_s, "substeps": substeps}
@@ -85,6 +89,7 @@ class BatchEnv(VecEnv):
         self.phase = np.zeros((n, 4))
         self.frequency = np.full((n, 4), gait.BASE_FREQUENCY_HZ)
         self.cmd = np.zeros((n, 3))
+        self.resample_at = np.zeros(n, dtype=int)
         self.actions = np.zeros((n, 2, NUM_ACTIONS))  # the last two
         self.targets = np.zeros((n, 2, 12))  # foot targets at t-1, t-2
         self.q_des = self.default_q.copy()
@@ -98,6 +103,24 @@ class BatchEnv(VecEnv):
         self._warnings = np.zeros((n, len(_BAD_WARNINGS)))
         self.signals: dict[str, np.ndarray] = {}
         self.set_designs(np.tile(factory.nominal, (n, 1)) if designs is None else designs)
+
+    # --- randomness ------------------------------------------------------------------
+
+    def reseed(self, seed: int) -> None:
+        """One random stream per environment; environment i of every group gets the same one.
+
+        So each group (one candidate design in an optimisation) meets the same commands,
+        spawn points and friction whatever the others do, and a rollout does not depend
+        on which other simulations share the batch.
+        """
+        self.seed = seed
+        self.streams = [
+            np.random.default_rng([seed, i % self.group_size]) for i in range(self.num_envs)
+        ]
+
+    def _draw(self, ids, k: int) -> np.ndarray:
+        """``k`` uniform [0, 1) numbers per environment in ``ids``, ``(len(ids), k)``."""
+        return np.array([self.streams[i].random(k) for i in ids]).reshape(len(ids), k)
 
     # --- designs ---------------------------------------------------------------------
 
@@ -121,7 +144,8 @@ class BatchEnv(VecEnv):
         designs = np.asarray(designs, dtype=float).reshape(self.num_envs, -1)
         unique, inverse = np.unique(designs, axis=0, return_inverse=True)
         unique = [self.factory.check(d) for d in unique]
-        friction = self.rng.integers(len(self.frictions), size=self.num_envs)
+        draws = self._draw(range(self.num_envs), 1)[:, 0]
+        friction = np.minimum((draws * len(self.frictions)).astype(int), len(self.frictions) - 1)
         models, per_env = {}, []
         for i in range(self.num_envs):
             key = (int(inverse[i]), int(friction[i]))
@@ -151,13 +175,16 @@ class BatchEnv(VecEnv):
 
     # --- resets ----------------------------------------------------------------------
 
-    def _sample_commands(self, ids):
+    def _set_commands(self, ids, u):
+        """Commands from uniforms ``u (n, 4)``: three values and the time to the next one."""
         c = self.commands
         lows = np.array([c.v_x_mps[0], c.v_y_mps[0], c.w_z_rad_s[0]])
         highs = np.array([c.v_x_mps[1], c.v_y_mps[1], c.w_z_rad_s[1]])
-        self.cmd[ids] = self.rng.uniform(lows, highs, (len(ids), 3))
+        self.cmd[ids] = lows + u[:, :3] * (highs - lows)
+        wait_s = -np.log1p(-u[:, 3]) * c.resample_s  # exponential, mean resample_s
+        self.resample_at[ids] = self.episode_length_buf.numpy()[ids] + 1 + (wait_s / self.dt)
 
-    def _update_levels(self, ids):
+    def _update_levels(self, ids, u):
         if self.ground is None or len(self.ground.levels) < 2 or not self.curriculum:
             return
         walked = np.linalg.norm(self.qpos[ids, :2] - self.spawn_xy[ids], axis=1)
@@ -168,26 +195,27 @@ class BatchEnv(VecEnv):
         top = len(self.ground.levels) - 1
         level = self.level[ids] + up - down
         # envs that master the hardest row go to a random row, as in legged_gym
-        level = np.where(level > top, self.rng.integers(0, top + 1, len(ids)), level)
+        level = np.where(level > top, (u * (top + 1)).astype(int), level)
         self.level[ids] = np.clip(level, 0, top)
 
     def reset_idx(self, ids: np.ndarray) -> None:
         ids = np.asarray(ids, dtype=int)
         if len(ids) == 0:
             return
-        self._update_levels(ids)
         n = len(ids)
+        u = self._draw(ids, 11)
+        self._update_levels(ids, u[:, 0])
         if self.ground is not None:
             if not self.curriculum:
-                self.level[ids] = self.rng.integers(0, len(self.ground.levels), n)
-            self.col[ids] = self.rng.integers(0, self.ground.columns, n)
+                self.level[ids] = (u[:, 1] * len(self.ground.levels)).astype(int)
+            self.col[ids] = (u[:, 2] * self.ground.columns).astype(int)
             xy = self.ground.tile_centre(self.level[ids], self.col[ids])
-            xy = xy + self.rng.uniform(-1.0, 1.0, (n, 2))
+            xy = xy + 2.0 * u[:, 3:5] - 1.0
             ground_z = self.ground.height_at(xy)
         else:
             xy, ground_z = np.zeros((n, 2)), np.zeros(n)
         self.batch.reset(ids, stage=mujoco.mjtStage.mjSTAGE_NONE)
-        yaw = self.rng.uniform(-np.pi, np.pi, n)
+        yaw = np.pi * (2.0 * u[:, 5] - 1.0)
         qpos = np.zeros((n, self.qpos.shape[1]))
         qpos[:, :2] = xy
         qpos[:, 2] = ground_z + self.standing_height[ids] + 0.02
@@ -198,13 +226,13 @@ class BatchEnv(VecEnv):
         self.ctrl[ids] = 0.0
         self.batch.forward(ids)
         self.spawn_xy[ids] = xy
-        self._sample_commands(ids)
-        self.phase[ids] = (gait.TROT_OFFSETS + self.rng.uniform(0, 2 * np.pi, (n, 1))) % (2 * np.pi)
+        self.episode_length_buf[ids] = 0
+        self._set_commands(ids, u[:, 7:11])
+        self.phase[ids] = (gait.TROT_OFFSETS + 2 * np.pi * u[:, 6:7]) % (2 * np.pi)
         self.frequency[ids] = gait.BASE_FREQUENCY_HZ
         self.actions[ids] = 0.0
         self.targets[ids] = self.stance[ids].reshape(n, 1, 12)
         self.q_des[ids] = self.default_q[ids]
-        self.episode_length_buf[ids] = 0
         self._warnings[ids] = self.batch.warning[ids][:, _BAD_WARNINGS, 1]
 
     def reset(self) -> TensorDict:
@@ -291,8 +319,9 @@ class BatchEnv(VecEnv):
         self.targets[:, 0] = self.foot_target
 
         # commands are resampled on average every `resample_s` within an episode
-        resample = self.rng.random(self.num_envs) < self.dt / self.commands.resample_s
-        self._sample_commands(np.flatnonzero(resample))
+        due = np.flatnonzero(self.episode_length_buf.numpy() >= self.resample_at)
+        if len(due):
+            self._set_commands(due, self._draw(due, 4))
 
         self.diverged_total += int(diverged.sum())
         episode_stats = {"fall_rate": fell[done].mean() if done.any() else 0.0}

@@ -53,3 +53,46 @@ class TrainingView:
         table = Table(*fields, title=f"legforge train ({self.mode})")
         table.add_row(*fields.values())
         self.live.update(table)
+
+
+class OptimizeView:
+    """Generation and candidate progress with ETA, the best design so far, the top five."""
+
+    def __init__(self, console, names: list[str], objective: str):
+        self.console, self.names, self.objective = console, names, objective
+        self.live = Live(console=console, refresh_per_second=2) if console.is_terminal else None
+        self._last_gen = 0
+
+    def __enter__(self):
+        if self.live:
+            self.live.__enter__()
+        return self
+
+    def __exit__(self, *exc):
+        if self.live:
+            self.live.__exit__(*exc)
+
+    def update(self, p) -> None:
+        done_gens = p.generation + (p.done / p.total if p.total and p.done < p.total else 0)
+        eta = p.elapsed_s / done_gens * (p.generations - done_gens) if done_gens > 0 else 0.0
+        top = sorted(p.evaluations, key=lambda r: r["cost"])[:5]
+        head = (
+            f"generation {min(p.generation + 1, p.generations)}/{p.generations}, "
+            f"candidates {p.done}/{p.total}, elapsed {_eta(p.elapsed_s)}, ETA {_eta(eta)}"
+        )
+        if top:
+            best = ", ".join(
+                f"{n}={v:.3f}" for n, v in zip(self.names, top[0]["design"], strict=True)
+            )
+            head += f"\nbest {self.objective} {top[0]['cost']:.4g} at {best}"
+        if self.live is None:
+            if p.generation > self._last_gen:  # one line per finished generation
+                self._last_gen = p.generation
+                self.console.print(head, highlight=False)
+            return
+        table = Table("rank", *self.names, self.objective, "generation", title=head)
+        for i, r in enumerate(top, 1):
+            table.add_row(
+                str(i), *(f"{v:.3f}" for v in r["design"]), f"{r['cost']:.4g}", str(r["generation"])
+            )
+        self.live.update(table)

@@ -139,7 +139,6 @@ class Trainer:
             ],
             "rng": {
                 "numpy": self.rng.bit_generator.state,
-                "env": self.env.rng.bit_generator.state,
                 "torch": torch.get_rng_state(),
             },
         }
@@ -154,7 +153,7 @@ class Trainer:
         self.learner.load({k: payload[k] for k in ("actor", "critic", "optimizer")})
         self.iteration, self.samples = int(payload["iteration"]), int(payload["samples"])
         self.rng.bit_generator.state = payload["rng"]["numpy"]
-        self.env.rng.bit_generator.state = payload["rng"]["env"]
+        self.env.reseed(self.exp.seed + 1_000_003 * self.iteration)  # a fresh, reproducible stream
         torch.set_rng_state(payload["rng"]["torch"])
         if self.mode == "naive":
             self.env.set_designs(sample_designs(self.factory, self.rng, self.env.num_envs))

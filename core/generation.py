@@ -1,0 +1,217 @@
+"""Scoring a whole generation of candidate designs in one simulation batch.
+
+For each candidate: copy the meta weights, take U PPO updates (rsl-rl) on T-step
+rollouts of its N environments, then roll the adapted policy out (mean actions) for
+the scoring steps and compute the objective. All candidates' simulations share one
+``mujoco.batch`` run; each candidate keeps its own PPO, optimiser and torch random
+stream, and its environments their own random streams, so a candidate's cost does not
+depend on which candidates share its batch.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from legforge.env import BatchEnv
+from legforge.learning import Learner, resolve_device
+
+WORST_COST = 1e12  # handed to the optimiser for a candidate whose simulations diverged
+
+
+class EnvSlice:
+    """What rsl-rl's PPO needs to size itself: one candidate's share of the batch."""
+
+    def __init__(self, env: BatchEnv, index: int, size: int):
+        self.env, self.sl = env, slice(index * size, (index + 1) * size)
+        self.num_envs, self.num_actions = size, env.num_actions
+        self.max_episode_length = env.max_episode_length
+        self.episode_length_buf = env.episode_length_buf[self.sl]
+        self.device, self.cfg = env.device, env.cfg
+
+    def get_observations(self):
+        return self.env.get_observations()[self.sl]
+
+
+@dataclass
+class Timing:
+    sim_s: float = 0.0
+    policy_s: float = 0.0
+    update_s: float = 0.0
+
+
+class GenerationEvaluator:
+    """``objectives``: name -> objective; the first is the cost handed to the optimiser."""
+
+    def __init__(
+        self,
+        factory,
+        objectives: dict,
+        exp,
+        weights: dict,
+        device: str | None = None,
+        max_batch_sims: int = 12_000,
+    ):
+        self.factory, self.objectives, self.exp, self.weights = factory, objectives, exp, weights
+        self.device = device or resolve_device(exp.training.device)
+        self.max_batch_sims = max_batch_sims
+
+    def evaluate(self, designs: list[np.ndarray], seed: int, progress=None) -> list[dict]:
+        """Cost and metrics of each design, as few simulation batches as memory allows.
+
+        Every candidate meets the same protocol: the environments' random streams and the
+        torch stream of its PPO updates are seeded by ``seed`` alone (common random numbers).
+        """
+        per_batch = max(1, self.max_batch_sims // self.exp.adaptation.num_envs)
+        results = []
+        for start in range(0, len(designs), per_batch):
+            results += self._evaluate_batch(designs[start : start + per_batch], seed)
+            if progress:
+                progress(len(results), len(designs))
+        return results
+
+    def _evaluate_batch(self, designs, seed: int) -> list[dict]:
+        t_start = time.perf_counter()
+        a, e = self.exp.adaptation, self.exp.evaluation
+        designs = [self.factory.check(d) for d in designs]
+        count, n = len(designs), a.num_envs
+        timing = Timing()
+        env = BatchEnv(
+            self.factory,
+            count * n,
+            commands=e.commands,
+            seed=seed,
+            groups=count,
+            designs=np.repeat(np.stack(designs), n, axis=0),
+        )
+        learners, rng_states = [], []
+        for c in range(count):
+            learner = Learner(
+                EnvSlice(env, c, n),
+                self.exp.training,
+                a.steps_per_env,
+                a.learning_rate,
+                self.device,
+            )
+            learner.load(self.weights, optimizer=False)
+            learner.reset_optimizer()
+            learners.append(learner)
+            rng_states.append(torch.Generator().manual_seed(seed).get_state())
+        adapt_rewards = np.zeros((count, a.updates))
+        for u in range(a.updates):
+            rewards = self._collect(env, learners, rng_states, a.steps_per_env, n, timing)
+            adapt_rewards[:, u] = rewards
+            for c, learner in enumerate(learners):
+                t0 = time.perf_counter()
+                with _rng(rng_states, c):
+                    learner.alg.update()
+                timing.update_s += time.perf_counter() - t0
+        signals = self._score(env, learners, e.steps, n, seed, timing)
+        results = []
+        wall = time.perf_counter() - t_start
+        for c, design in enumerate(designs):
+            part = {k: v[:, c * n : (c + 1) * n] for k, v in signals.items() if v.ndim > 1}
+            part["total_mass_kg"] = signals["total_mass_kg"][0, c * n : (c + 1) * n]
+            diverged = int(part.pop("diverged").sum())
+            costs = {name: float(np.mean(obj(part))) for name, obj in self.objectives.items()}
+            cost = next(iter(costs.values()))
+            reason = None
+            if not np.isfinite(cost):
+                cost, reason = WORST_COST, "the objective was not finite"
+            elif diverged:
+                reason = f"{diverged} simulation steps diverged and were reset"
+            results.append(
+                {
+                    "design": design.tolist(),
+                    "cost": cost,
+                    "costs": costs,
+                    "reason": reason,
+                    "metrics": {
+                        "vel_error_mps": float(part["vel_error_mps"].mean()),
+                        "yaw_rate_error_rad_s": float(part["yaw_rate_error_rad_s"].mean()),
+                        "mean_torque_nm": float(np.abs(part["joint_torque_nm"]).mean()),
+                        "mech_power_w": float(part["mech_power_w"].mean()),
+                        "falls": int(part["fell"].sum()),
+                        "adaptation_reward": adapt_rewards[c].tolist(),
+                        "total_mass_kg": float(part["total_mass_kg"][0]),
+                    },
+                    "wall_s": wall / count,
+                    "timing_s": {
+                        "sim": timing.sim_s / count,
+                        "policy": timing.policy_s / count,
+                        "update": timing.update_s / count,
+                    },
+                }
+            )
+        return results
+
+    def _collect(self, env, learners, rng_states, steps, n, timing) -> np.ndarray:
+        """T steps of stochastic rollouts for every candidate; mean reward per candidate."""
+        obs = env.get_observations()
+        reward_sum = np.zeros(len(learners))
+        with torch.inference_mode():
+            for _ in range(steps):
+                t0 = time.perf_counter()
+                actions = []
+                for c, learner in enumerate(learners):
+                    with _rng(rng_states, c):
+                        actions.append(learner.alg.act(obs[c * n : (c + 1) * n]))
+                t1 = time.perf_counter()
+                obs, rewards, dones, extras = env.step(torch.cat(actions))
+                t2 = time.perf_counter()
+                time_outs = extras["time_outs"]
+                for c, learner in enumerate(learners):
+                    sl = slice(c * n, (c + 1) * n)
+                    learner.alg.process_env_step(
+                        obs[sl], rewards[sl], dones[sl], {"time_outs": time_outs[sl]}
+                    )
+                    reward_sum[c] += float(rewards[sl].mean())
+                timing.policy_s += (t1 - t0) + (time.perf_counter() - t2)
+                timing.sim_s += t2 - t1
+            t0 = time.perf_counter()
+            for c, learner in enumerate(learners):
+                learner.alg.compute_returns(obs[c * n : (c + 1) * n])
+            timing.policy_s += time.perf_counter() - t0
+        return reward_sum / steps
+
+    def _score(self, env, learners, steps, n, seed, timing) -> dict[str, np.ndarray]:
+        """The adapted policies' mean actions from fresh resets; signals ``(steps, envs, ...)``."""
+        env.reseed(seed + 1)
+        env.reset()
+        obs = env.get_observations()
+        record: dict[str, list] = {}
+        with torch.inference_mode():
+            for _ in range(steps):
+                t0 = time.perf_counter()
+                actions = torch.cat(
+                    [
+                        learner.alg.actor(obs[c * n : (c + 1) * n])
+                        for c, learner in enumerate(learners)
+                    ]
+                )
+                t1 = time.perf_counter()
+                obs, _, _, extras = env.step(actions)
+                timing.sim_s += time.perf_counter() - t1
+                timing.policy_s += t1 - t0
+                for key, value in env.signals.items():
+                    record.setdefault(key, []).append(np.array(value, dtype=np.float32))
+                record.setdefault("fell", []).append(extras["fell"].copy())
+        return {k: np.stack(v) for k, v in record.items()}
+
+
+class _rng:
+    """Run a block on candidate ``c``'s own torch random stream."""
+
+    def __init__(self, states, c):
+        self.states, self.c = states, c
+
+    def __enter__(self):
+        self.saved = torch.get_rng_state()
+        torch.set_rng_state(self.states[self.c])
+
+    def __exit__(self, *exc):
+        self.states[self.c] = torch.get_rng_state()
+        torch.set_rng_state(self.saved)

@@ -1,0 +1,219 @@
+"""``legforge optimize``: the design optimisation loop (DESIGN.md, Design optimisation).
+
+Each generation: ask the optimiser for a population, score every candidate in one
+batch (adapt the meta-policy, roll it out, apply the objective), tell the optimiser,
+record. Resuming replays the recorded evaluations into a fresh optimiser of the same
+seed (asks are deterministic), so nothing recorded is evaluated again and nothing
+is lost; a generation cut by a kill evaluates only its missing candidates.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from legforge.builders import design_dims, model_factory
+from legforge.errors import UserError
+from legforge.generation import GenerationEvaluator
+from legforge.policy import load_policy
+from legforge.registry import get_registry
+from legforge.runfolder import RunFolder
+
+
+@dataclass
+class Progress:
+    generation: int
+    generations: int
+    evaluations: list[dict] = field(default_factory=list)
+    elapsed_s: float = 0.0
+    done: int = 0
+    total: int = 0
+
+
+def run_config(exp) -> dict:
+    """What a run folder records and a resume must match (the output location aside)."""
+    data = exp.model_dump(mode="json")
+    data.pop("output", None)
+    return data
+
+
+def default_run_dir(exp, source: Path, kind: str) -> Path:
+    name = exp.output.name or f"{Path(source).stem}-{kind}-{time.strftime('%Y%m%d-%H%M%S')}"
+    return Path(exp.output.dir).expanduser() / name
+
+
+def make_optimizer(exp, registry=None):
+    registry = registry or get_registry()
+    dims = design_dims(exp, registry)
+    return registry.create(
+        "optimizers",
+        exp.optimizer,
+        low=[d.low for d in dims],
+        high=[d.high for d in dims],
+        nominal=[d.nominal for d in dims],
+        seed=exp.seed,
+    )
+
+
+def _evaluator(exp, policy_name: str | None, objectives: dict | None = None):
+    name = policy_name or exp.policy
+    if not name:
+        raise UserError(
+            "no policy: give --policy, or policy: in the experiment file "
+            "(a shipped policy's short name or a checkpoint path)."
+        )
+    policy = load_policy(name)
+    trained = [d["name"] for d in policy.payload["design_space"]]
+    if policy.experiment.robot.type != exp.robot.type or trained != exp.design_names:
+        raise UserError(
+            f"policy {policy.path} was trained for {policy.experiment.robot.type} over "
+            f"({', '.join(trained)}); this experiment is {exp.robot.type} over "
+            f"({', '.join(exp.design_names)})."
+        )
+    registry = get_registry()
+    if objectives is None:
+        objectives = {exp.objective.type: registry.create("objectives", exp.objective)}
+    factory = model_factory(exp)
+    return GenerationEvaluator(factory, objectives, exp, policy.weights), policy
+
+
+def optimize(
+    exp, run_dir: Path, *, policy: str | None = None, resume: bool = False, progress=None
+) -> dict:
+    folder = RunFolder(run_dir)
+    config = run_config(exp)
+    if policy:
+        config["policy"] = policy
+    if resume:
+        folder.check_config(config)
+    evaluator, pol = _evaluator(exp, policy)
+    if not resume:
+        folder.create(config)
+    optimizer = make_optimizer(exp)
+    recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}
+    start = time.perf_counter()
+    generations = exp.optimizer.generations
+    history: list[dict] = []
+    for g in range(generations):
+        designs = optimizer.ask()
+        if not designs:
+            break
+        todo = []
+        for i, d in enumerate(designs):
+            r = recorded.get((g, i))
+            if r is None:
+                todo.append(i)
+            elif not np.allclose(r["design"], d, rtol=0, atol=1e-9):
+                raise UserError(
+                    f"{folder.evaluations}: generation {g} candidate {i} was {r['design']}, but "
+                    f"the optimiser now asks {list(d)}; the run cannot be replayed (was the "
+                    f"optimiser or its version changed?). Start a new run."
+                )
+        if todo:
+
+            def tick(done, total, g=g):
+                if progress:
+                    progress(
+                        Progress(g, generations, history, time.perf_counter() - start, done, total)
+                    )
+
+            results = evaluator.evaluate([designs[i] for i in todo], seed=exp.seed, progress=tick)
+            for i, res in zip(todo, results, strict=True):
+                record = {
+                    "generation": g,
+                    "index": i,
+                    "seed": exp.seed,
+                    "names": exp.design_names,
+                    **res,
+                }
+                folder.append_evaluation(record)
+                recorded[(g, i)] = record
+        generation = [recorded[(g, i)] for i in range(len(designs))]
+        optimizer.tell(designs, [r["cost"] for r in generation])
+        folder.save_optimizer(g, optimizer)
+        history.extend(generation)
+        if progress:
+            progress(
+                Progress(
+                    g + 1,
+                    generations,
+                    history,
+                    time.perf_counter() - start,
+                    len(designs),
+                    len(designs),
+                )
+            )
+    summary = _summary(exp, folder, evaluator, history, pol)
+    folder.write_json("summary.json", summary)
+    return summary
+
+
+def _summary(exp, folder, evaluator, history, policy) -> dict:
+    nominal = folder.read_json("nominal.json")
+    nominal_design = [d.nominal for d in exp.robot.design]
+    if nominal is None or nominal["design"] != nominal_design:
+        nominal = evaluator.evaluate([np.array(nominal_design)], seed=exp.seed)[0]
+        folder.write_json("nominal.json", nominal)
+    best = min(history, key=lambda r: r["cost"])
+    improvement = (
+        100.0 * (nominal["cost"] - best["cost"]) / nominal["cost"] if nominal["cost"] > 0 else None
+    )
+    return {
+        "objective": exp.objective.type,
+        "names": exp.design_names,
+        "best_design": dict(zip(exp.design_names, best["design"], strict=True)),
+        "best_cost": best["cost"],
+        "best_generation": best["generation"],
+        "nominal_design": dict(zip(exp.design_names, nominal_design, strict=True)),
+        "nominal_cost": nominal["cost"],
+        "improvement_percent": improvement,
+        "evaluations": len(history),
+        "policy": policy.path,
+        "protocol": {
+            "adaptation": exp.adaptation.model_dump(),
+            "scoring_steps": exp.evaluation.steps,
+            "num_envs": exp.evaluation.num_envs,
+            "seed": exp.seed,
+        },
+    }
+
+
+def costmap(
+    exp,
+    run_dir: Path,
+    grid: tuple[int, int],
+    *,
+    policy: str | None = None,
+    objectives: list[str] | None = None,
+    progress=None,
+) -> dict:
+    """Score every design of a grid for several objectives at once (one set of rollouts)."""
+    registry = get_registry()
+    names = objectives or ["C_v", "C_tau", "C_p", "mcot", "torque", "power"]
+    objs = {n: registry.get("objectives", n).cls() for n in names}
+    evaluator, _ = _evaluator(exp, policy, objectives=objs)
+    dims = evaluator.factory.dims
+    if len(dims) != 2:
+        raise UserError("costmap needs a 2-D design space.")
+    axes = [np.linspace(d.low, d.high, n) for d, n in zip(dims, grid, strict=True)]
+    designs = [np.array([x, y]) for y in axes[1] for x in axes[0]]
+    results = evaluator.evaluate(designs, seed=exp.seed, progress=progress)
+    folder = RunFolder(run_dir)
+    folder.path.mkdir(parents=True, exist_ok=True)
+    data = {
+        "names": [d.name for d in dims],
+        "axes": [a.tolist() for a in axes],
+        "objectives": names,
+        "costs": {
+            n: np.array([r["costs"][n] for r in results])
+            .reshape(len(axes[1]), len(axes[0]))
+            .tolist()
+            for n in names
+        },
+        "nominal": [d.nominal for d in dims],
+    }
+    folder.write_json("costmap.json", data)
+    return data

@@ -1,0 +1,128 @@
+"""``legforge report``: tables and plots from a run folder (PNG, matplotlib)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from legforge.checkpoints import atomic_write_bytes
+from legforge.errors import UserError
+from legforge.runfolder import RunFolder
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path: Path) -> Path:
+    atomic_write_bytes(path, lambda f: fig.savefig(f, format="png", dpi=100))
+    _plt().close(fig)
+    return path
+
+
+def plot_costs(evaluations: list[dict], nominal_cost: float | None, path: Path, label: str):
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    gens = np.array([r["generation"] for r in evaluations])
+    costs = np.array([r["cost"] for r in evaluations])
+    ax.scatter(gens, costs, s=12, alpha=0.5, label="candidates")
+    best = np.minimum.accumulate([costs[gens == g].min() for g in np.unique(gens)])
+    ax.plot(np.unique(gens), best, "k-", lw=2, label="best so far")
+    if nominal_cost is not None:
+        ax.axhline(nominal_cost, color="r", ls="--", label="nominal design")
+    ax.set_xlabel("generation")
+    ax.set_ylabel(label)
+    ax.legend()
+    return _save(fig, path)
+
+
+def plot_costmap(
+    costmap: dict, name: str, path: Path, evaluations=None, best=None, nominal=None
+) -> Path:
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.5, 4.5), constrained_layout=True)
+    (x, y), values = costmap["axes"], np.array(costmap["costs"][name])
+    im = ax.imshow(
+        values, origin="lower", aspect="auto", cmap="viridis", extent=[x[0], x[-1], y[0], y[-1]]
+    )
+    fig.colorbar(im, ax=ax, label=name)
+    if evaluations:
+        pts = np.array([r["design"] for r in evaluations])
+        ax.scatter(pts[:, 0], pts[:, 1], s=10, c="w", edgecolors="k", lw=0.3, label="evaluated")
+    iy, ix = np.unravel_index(np.argmin(values), values.shape)
+    star = best if best is not None else (x[ix], y[iy])
+    ax.plot(*star, "r*", ms=16, label="best")
+    nominal = nominal if nominal is not None else costmap.get("nominal")
+    if nominal is not None:
+        ax.plot(*nominal, "wx", ms=10, mew=2, label="nominal")
+    ax.set_xlabel(costmap["names"][0])
+    ax.set_ylabel(costmap["names"][1])
+    ax.legend(loc="upper right", fontsize=8)
+    return _save(fig, path)
+
+
+def plot_designs(evaluations, names, best, nominal, path: Path) -> Path:
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.5, 4.5), constrained_layout=True)
+    pts = np.array([r["design"] for r in evaluations])
+    costs = np.array([r["cost"] for r in evaluations])
+    sc = ax.scatter(pts[:, 0], pts[:, 1], c=costs, cmap="viridis", s=18)
+    fig.colorbar(sc, ax=ax, label="cost")
+    ax.plot(*best, "r*", ms=16, label="best")
+    ax.plot(*nominal, "kx", ms=10, mew=2, label="nominal")
+    ax.set_xlabel(names[0])
+    ax.set_ylabel(names[1])
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def report(run_dir: Path, costmap_dir: Path | None = None) -> dict:
+    """Make the run folder's plots; return what the tables show."""
+    folder = RunFolder(run_dir)
+    if not folder.path.is_dir():
+        raise UserError(f"{folder.path}: no such run folder.")
+    plots = []
+    summary = folder.read_json("summary.json")
+    costmap = folder.read_json("costmap.json")
+    if costmap is None and costmap_dir is not None:
+        costmap = RunFolder(costmap_dir).read_json("costmap.json")
+    evaluations = folder.read_evaluations()
+    if not evaluations and costmap is None:
+        raise UserError(f"{folder.path}: neither evaluations.jsonl nor costmap.json holds results.")
+    if evaluations and summary is not None:
+        names = summary["names"]
+        label = summary["objective"]
+        plots.append(
+            plot_costs(
+                evaluations, summary["nominal_cost"], folder.path / "cost_vs_generation.png", label
+            )
+        )
+        if len(names) == 2:
+            best = [summary["best_design"][n] for n in names]
+            nominal = [summary["nominal_design"][n] for n in names]
+            if costmap is not None and label in costmap["costs"]:
+                plots.append(
+                    plot_costmap(
+                        costmap,
+                        label,
+                        folder.path / "designs_on_costmap.png",
+                        evaluations,
+                        best,
+                        nominal,
+                    )
+                )
+            else:
+                plots.append(
+                    plot_designs(evaluations, names, best, nominal, folder.path / "designs.png")
+                )
+    elif costmap is not None:
+        for name in costmap["objectives"]:
+            plots.append(plot_costmap(costmap, name, folder.path / f"costmap_{name}.png"))
+    top = sorted(evaluations, key=lambda r: r["cost"])[:5]
+    return {"summary": summary, "top": top, "plots": [str(p) for p in plots], "costmap": costmap}

@@ -1,0 +1,99 @@
+"""A run folder: the resolved config, ``evaluations.jsonl``, optimiser states, summary, plots.
+
+Every file is written atomically (temporary file, then rename), and evaluation lines
+are appended and synced one by one, so a run killed at any moment keeps every
+evaluation it recorded. A truncated last line (a kill mid-write) is dropped on resume.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pickle
+from pathlib import Path
+
+import yaml
+
+from legforge.checkpoints import atomic_write_bytes
+from legforge.errors import UserError
+
+
+class RunFolder:
+    def __init__(self, path: Path):
+        self.path = Path(path).expanduser()
+
+    @property
+    def evaluations(self) -> Path:
+        return self.path / "evaluations.jsonl"
+
+    def create(self, config: dict) -> None:
+        if self.evaluations.exists() or (self.path / "config.yaml").exists():
+            raise UserError(f"{self.path} already holds a run; use --resume {self.path}.")
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+            self.write_text("config.yaml", yaml.safe_dump(config, sort_keys=False))
+            self.evaluations.touch()
+        except OSError as exc:
+            raise UserError(f"cannot write the run folder {self.path}: {exc.strerror}.") from None
+
+    def check_config(self, config: dict) -> None:
+        path = self.path / "config.yaml"
+        if not path.exists():
+            raise UserError(f"--resume {self.path}: no config.yaml there; not a legforge run.")
+        saved = yaml.safe_load(path.read_text())
+        if saved != config:
+            keys = sorted(k for k in set(saved) | set(config) if saved.get(k) != config.get(k))
+            raise UserError(
+                f"--resume {self.path}: the run was made from a different experiment "
+                f"(sections that differ: {', '.join(keys)}). Resume with the file it was made "
+                f"from, or start a new run."
+            )
+
+    def write_text(self, name: str, text: str) -> None:
+        atomic_write_bytes(self.path / name, lambda f: f.write(text.encode()))
+
+    def write_json(self, name: str, data) -> None:
+        self.write_text(name, json.dumps(data, indent=2) + "\n")
+
+    def read_json(self, name: str):
+        path = self.path / name
+        return json.loads(path.read_text()) if path.exists() else None
+
+    def append_evaluation(self, record: dict) -> None:
+        try:
+            with self.evaluations.open("a") as f:
+                f.write(json.dumps(record) + "\n")
+                f.flush()
+                os.fsync(f.fileno())
+        except OSError as exc:
+            raise UserError(
+                f"cannot append to {self.evaluations}: {exc.strerror}. The evaluations already "
+                f"written are intact; free space or fix permissions, then --resume {self.path}."
+            ) from None
+
+    def read_evaluations(self) -> list[dict]:
+        if not self.evaluations.exists():
+            return []
+        records, lines = [], self.evaluations.read_text().split("\n")
+        for number, line in enumerate(lines, 1):
+            if not line.strip():
+                continue
+            try:
+                records.append(json.loads(line))
+            except json.JSONDecodeError:
+                if number >= len(lines) - 1:  # the last line, cut by a kill: drop it
+                    self.write_text(
+                        self.evaluations.name, "".join(json.dumps(r) + "\n" for r in records)
+                    )
+                    break
+                raise UserError(
+                    f"{self.evaluations}, line {number}: not valid JSON, and not the last line "
+                    f"(which a kill could cut). Repair or remove that line, then resume."
+                ) from None
+        return records
+
+    def save_optimizer(self, generation: int, optimizer) -> None:
+        atomic_write_bytes(
+            self.path / "optimizer" / f"generation_{generation:03d}.pkl",
+            lambda f: pickle.dump(optimizer, f),
+        )
