@@ -87,11 +87,11 @@ def optimize(
     config = run_config(exp)
     if policy:
         config["policy"] = policy
-    if resume:
+    if resume and folder.has_run():
         folder.check_config(config)
-    evaluator, pol = _evaluator(exp, policy)
-    if not resume:
+    else:  # a new run, or one killed before it recorded its config
         folder.create(config)
+    evaluator, pol = _evaluator(exp, policy)
     optimizer = make_optimizer(exp)
     recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}
     start = time.perf_counter()

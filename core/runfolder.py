@@ -26,8 +26,11 @@ class RunFolder:
     def evaluations(self) -> Path:
         return self.path / "evaluations.jsonl"
 
+    def has_run(self) -> bool:
+        return (self.path / "config.yaml").exists()
+
     def create(self, config: dict) -> None:
-        if self.evaluations.exists() or (self.path / "config.yaml").exists():
+        if self.evaluations.exists() and self.evaluations.stat().st_size > 0:
             raise UserError(f"{self.path} already holds a run; use --resume {self.path}.")
         try:
             self.path.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,256 @@
+import json
+import random
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+from legforge.errors import PluginError
+from legforge.loader import load_experiment
+from legforge.optimization import _evaluator
+from legforge.plugins import objectives as obj
+from legforge.registry import get_registry
+from legforge.training import open_run, train
+
+from .conftest import run_cli
+
+TRAIN = {
+    "robot": {
+        "type": "custom_quadruped",
+        "design": [{"type": "thigh_length_scale"}, {"type": "shank_length_scale"}],
+    },
+    "terrain": {"type": "flat"},
+    "objective": {"type": "C_tau"},
+    "optimizer": {"type": "cmaes", "generations": 3, "population": 3, "sigma": 0.3},
+    "training": {
+        "iterations": 1,
+        "num_envs": 16,
+        "steps_per_env": 8,
+        "num_mini_batches": 2,
+        "num_learning_epochs": 1,
+        "hidden_dims": [16, 16],
+        "meta": {"meta_batch": 2},
+    },
+    "adaptation": {"updates": 1, "steps_per_env": 6, "num_envs": 8},
+    "evaluation": {"num_envs": 8, "steps": 10},
+    "seed": 2,
+}
+
+
+@pytest.fixture(scope="module")
+def meta_policy(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("policy")
+    path = tmp / "train.yaml"
+    path.write_text(yaml.safe_dump(TRAIN))
+    exp = load_experiment(path)
+    run_dir, _ = open_run(exp, "meta", path, tmp / "meta", None)
+    train(exp, "meta", run_dir)
+    return run_dir
+
+
+@pytest.fixture
+def experiment(tmp_path, meta_policy):
+    def make(**changes):
+        data = json.loads(json.dumps({**TRAIN, "policy": str(meta_policy)}))
+        data.update(changes)
+        path = tmp_path / f"opt-{len(list(tmp_path.glob('opt-*')))}.yaml"
+        path.write_text(yaml.safe_dump(data))
+        return path
+
+    return make
+
+
+# --- objectives, by hand ----------------------------------------------------------------
+
+
+def hand_rollout():
+    # 2 steps, 1 environment, 2 joints
+    return {
+        "vel_error_mps": np.array([[0.5], [1.0]]),
+        "yaw_rate_error_rad_s": np.array([[0.0], [2.0]]),
+        "joint_torque_nm": np.array([[[2.0, -1.0]], [[3.0, 1.0]]]),
+        "joint_speed_rad_s": np.array([[[1.0, 1.0]], [[-1.0, 2.0]]]),
+        "base_speed_mps": np.array([[0.4], [0.6]]),
+        "total_mass_kg": np.array([10.0]),
+    }
+
+
+def test_objectives_against_hand_computation():
+    s = hand_rollout()
+    e2 = [0.25, 5.0]  # e_v^2 + e_w^2 per step
+    w = [np.exp(1.5 * 0.25), min(np.exp(1.5 * 5.0), 100.0)]  # the second clips at 100
+    assert w[1] == 100.0
+    tau2 = [4 + 1, 9 + 1]
+    power = [2.0 + 0.0, 0.0 + 2.0]  # max(qdot * tau, 0) summed over joints
+    assert obj.c_v(s)[0] == pytest.approx(sum(e2))
+    assert obj.c_tau(s)[0] == pytest.approx(w[0] * tau2[0] + w[1] * tau2[1])
+    assert obj.c_p(s)[0] == pytest.approx(w[0] * power[0] + w[1] * power[1])
+    assert obj.mcot(s)[0] == pytest.approx(np.mean(power) / (10.0 * 9.81 * 0.5))
+    registry = get_registry()
+    by_name = {
+        n: registry.get("objectives", n).cls()
+        for n in ("C_v", "C_tau", "C_p", "mcot", "torque", "power")
+    }
+    assert by_name["torque"](s)[0] == pytest.approx(sum(tau2))
+    assert by_name["power"](s)[0] == pytest.approx(sum(power))
+    assert by_name["C_tau"](s)[0] == pytest.approx(obj.c_tau(s)[0])
+    clipped = registry.get("objectives", "C_tau").cls
+    assert clipped(clipped.Config(clip=2.0))(s)[0] == pytest.approx(np.exp(0.375) * 5 + 2.0 * 10)
+
+
+# --- optimizers -------------------------------------------------------------------------
+
+
+def make_opt(plugin, **config):
+    cls = get_registry().get("optimizers", plugin).cls
+    return cls(cls.Config(**config), low=[0.6, 0.6], high=[1.4, 1.4], nominal=[1.0, 1.0], seed=0)
+
+
+@pytest.mark.parametrize(
+    ("name", "config"),
+    [
+        ("cmaes", {"population": 6, "generations": 8, "sigma": 0.4}),
+        ("nevergrad", {"name": "DE", "population": 6, "generations": 8}),
+    ],
+)
+def test_optimizers_minimise_in_bounds(name, config):
+    opt = make_opt(name, **config)
+    target = np.array([0.75, 1.25])
+    first = None
+    for _ in range(config["generations"]):
+        designs = opt.ask()
+        assert len(designs) == config["population"]
+        assert all(np.all(d >= 0.6) and np.all(d <= 1.4) for d in designs)
+        costs = [float(np.sum((d - target) ** 2)) for d in designs]
+        first = min(costs) if first is None else first
+        opt.tell(designs, costs)
+    best = opt.recommend()
+    assert np.sum((best - target) ** 2) < first
+
+
+def test_cmaes_starts_at_the_nominal_design():
+    designs = make_opt("cmaes", population=20, generations=1, sigma=0.1).ask()
+    assert np.linalg.norm(np.mean(designs, axis=0) - 1.0) < 0.06
+
+
+def test_grid_asks_every_point_once():
+    opt = make_opt("grid", points=[3, 4])
+    designs = opt.ask()
+    assert len(designs) == 12
+    xs, ys = sorted({d[0] for d in designs}), sorted({d[1] for d in designs})
+    assert xs == pytest.approx([0.6, 1.0, 1.4]) and len(ys) == 4
+    opt.tell(designs, [abs(d[0] - 1.0) + abs(d[1] - 0.6) for d in designs])
+    assert opt.recommend() == pytest.approx([1.0, 0.6])
+    assert opt.ask() == []
+
+
+def test_unknown_nevergrad_name_is_a_clear_error():
+    with pytest.raises(PluginError, match="not a nevergrad optimizer"):
+        make_opt("nevergrad", name="CMAA")
+
+
+# --- the loop -------------------------------------------------------------------------
+
+
+def test_candidate_cost_does_not_depend_on_its_batch(experiment):
+    exp = load_experiment(experiment())
+    evaluator, _ = _evaluator(exp, None)
+    a, b = np.array([0.8, 1.1]), np.array([1.3, 0.7])
+    together = evaluator.evaluate([a, b], seed=5)
+    alone = evaluator.evaluate([a], seed=5)
+    swapped = evaluator.evaluate([b, a], seed=5)
+    assert together[0]["cost"] == alone[0]["cost"] == swapped[1]["cost"]
+    assert together[1]["cost"] == swapped[0]["cost"] != together[0]["cost"]
+
+
+def test_optimize_records_every_evaluation_and_summarises(experiment, tmp_path):
+    out = tmp_path / "run"
+    r = run_cli("run", experiment(), "--out", out)
+    assert r.returncode == 0, r.stderr
+    lines = [json.loads(line) for line in (out / "evaluations.jsonl").read_text().splitlines()]
+    assert len(lines) == 9 and {(x["generation"], x["index"]) for x in lines} == {
+        (g, i) for g in range(3) for i in range(3)
+    }
+    for line in lines:
+        assert {"design", "cost", "metrics", "seed", "wall_s"} <= set(line)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["best_cost"] == min(x["cost"] for x in lines)
+    assert summary["improvement_percent"] == pytest.approx(
+        100 * (summary["nominal_cost"] - summary["best_cost"]) / summary["nominal_cost"]
+    )
+    assert "best design" in r.stdout and "improvement" in r.stdout
+    assert len(list((out / "optimizer").glob("generation_*.pkl"))) == 3
+    assert (out / "cost_vs_generation.png").exists() and (out / "designs.png").exists()
+
+
+def _kill_and_resume(path, out, delay):
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "legforge.cli", "optimize", str(path), "--out", str(out)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.time() + 120
+    while not (out / "config.yaml").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    return run_cli("optimize", path, "--resume", out)
+
+
+def test_sigkill_then_resume_ends_with_exactly_the_planned_evaluations(experiment, tmp_path):
+    path = experiment()
+    reference = tmp_path / "reference"
+    assert run_cli("optimize", path, "--out", reference).returncode == 0
+    ref = {
+        (x["generation"], x["index"]): x["cost"]
+        for x in map(json.loads, (reference / "evaluations.jsonl").read_text().splitlines())
+    }
+    rng = random.Random(11)
+    for attempt in range(2):
+        out = tmp_path / f"killed-{attempt}"
+        r = _kill_and_resume(path, out, delay=rng.uniform(0.5, 6.0))
+        assert r.returncode == 0, r.stderr
+        lines = [json.loads(x) for x in (out / "evaluations.jsonl").read_text().splitlines()]
+        keys = [(x["generation"], x["index"]) for x in lines]
+        assert len(keys) == len(set(keys)) == 9
+        # same seed, same protocol: the resumed run gives the uninterrupted run's costs
+        assert {k: x["cost"] for k, x in zip(keys, lines, strict=True)} == ref
+
+
+def test_truncated_last_line_is_dropped_and_re_evaluated(experiment, tmp_path):
+    path = experiment()
+    out = tmp_path / "run"
+    assert run_cli("optimize", path, "--out", out).returncode == 0
+    text = (out / "evaluations.jsonl").read_text().splitlines()
+    (out / "evaluations.jsonl").write_text("\n".join(text[:7]) + "\n" + text[7][:25])
+    r = run_cli("optimize", path, "--resume", out)
+    assert r.returncode == 0, r.stderr
+    lines = (out / "evaluations.jsonl").read_text().splitlines()
+    assert len(lines) == 9 and lines[:7] == text[:7]
+
+
+def test_mismatched_resume_is_refused(experiment, tmp_path):
+    out = tmp_path / "run"
+    assert run_cli("optimize", experiment(), "--out", out).returncode == 0
+    before = (out / "evaluations.jsonl").read_text()
+    r = run_cli("optimize", experiment(objective={"type": "C_v"}), "--resume", out)
+    assert r.returncode == 2 and "different experiment" in r.stderr and "objective" in r.stderr
+    assert (out / "evaluations.jsonl").read_text() == before
+
+
+def test_costmap_scores_a_grid_for_several_objectives(experiment, tmp_path):
+    out = tmp_path / "map"
+    r = run_cli(
+        "costmap", experiment(), "--grid", "3x2", "--objectives", "C_v,torque", "--out", out
+    )
+    assert r.returncode == 0, r.stderr
+    data = json.loads((out / "costmap.json").read_text())
+    assert np.array(data["costs"]["C_v"]).shape == (2, 3)
+    assert (out / "costmap_C_v.png").exists() and (out / "costmap_torque.png").exists()
+    r = run_cli("report", out)
+    assert r.returncode == 0, r.stderr
