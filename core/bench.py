@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import statistics
 import time
+from pathlib import Path
 
 import numpy as np
 import torch
@@ -153,3 +154,81 @@ def bench_train(exp, iterations: int = 3, repeats: int = 3, progress=None) -> di
     for mode in ("naive", "meta"):
         out[mode]["ratio_to_env"] = out[mode]["samples_per_s"] / out["env_steps_per_s"]
     return out
+
+
+def bench_optimize(
+    exp, policy: str | None, population: int = 35, generations: int = 30, progress=None
+) -> dict:
+    """One measured generation at the experiment's protocol, split and extrapolated.
+
+    The floor is this machine's physics (the same env steps at the raw rate of a replayed
+    batch) plus the bare rsl-rl PPO updates; the rest is policy inference and our code.
+    """
+    import tempfile
+
+    from legforge.optimization import _evaluator, make_optimizer
+    from legforge.runfolder import RunFolder
+
+    exp = exp.model_copy(
+        update={
+            "optimizer": exp.optimizer.model_copy(
+                update={"population": population, "generations": generations}
+            )
+        }
+    )
+    evaluator, pol = _evaluator(exp, policy)
+    optimizer = make_optimizer(exp)
+    a, e = exp.adaptation, exp.evaluation
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = RunFolder(Path(tmp) / "run")
+        folder.create({"bench": True})
+        t0 = time.perf_counter()
+        designs = optimizer.ask()
+        ask_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        results = evaluator.evaluate(designs, seed=exp.seed)
+        evaluate_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        for i, r in enumerate(results):
+            folder.append_evaluation({"generation": 0, "index": i, **r})
+        optimizer.tell(designs, [r["cost"] for r in results])
+        folder.save_optimizer(0, optimizer)
+        bookkeeping_s = ask_s + time.perf_counter() - t0
+    generation_s = evaluate_s + bookkeeping_s
+    split = {
+        k: sum(r["timing_s"][k] for r in results) / len(results)
+        for k in ("sim", "policy", "update")
+    }
+    per_candidate = generation_s / len(results)
+    # the floor: the same number of env steps at the raw physics rate of a replayed batch
+    env = _env(exp.robot.type, exp.terrain.type, min(2048, a.num_envs * population), 0, exp.seed)
+    rng = np.random.default_rng(0)
+    bench_env_once(env, 3, rng)
+    physics_rate = statistics.median(bench_env_once(env, 20, rng)[1] for _ in range(3))
+    env_steps = a.num_envs * (a.updates * a.steps_per_env + e.steps)
+    floor_sim = env_steps / physics_rate
+    floor = floor_sim + split["update"]
+    return {
+        "policy": pol.path,
+        "population": population,
+        "generations": generations,
+        "protocol": {
+            "updates": a.updates,
+            "steps_per_env": a.steps_per_env,
+            "num_envs": a.num_envs,
+            "scoring_steps": e.steps,
+        },
+        "generation_s": generation_s,
+        "per_candidate_s": per_candidate,
+        "per_candidate_split_s": split,
+        "bookkeeping_s": bookkeeping_s,
+        "bookkeeping_share": bookkeeping_s / generation_s,
+        "physics_steps_per_s": physics_rate,
+        "floor_per_candidate_s": {
+            "physics": floor_sim,
+            "ppo_update": split["update"],
+            "total": floor,
+        },
+        "above_floor": per_candidate / floor,
+        "full_run_h": (generations * population + 1) * per_candidate / 3600,
+    }

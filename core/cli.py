@@ -341,6 +341,39 @@ def compare(
     )
 
 
+@bench_app.command("optimize")
+def bench_optimize_cmd(
+    file: Path = typer.Argument(..., help="Experiment file (its protocol is measured)."),
+    policy: str = typer.Option(None, help="Meta-policy (default: the file's policy:)."),
+    population: int = typer.Option(35, help="Candidates in the measured generation."),
+    generations: int = typer.Option(30, help="Generations to extrapolate to."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """Wall time per candidate (sim / policy / PPO update), floor, full-run extrapolation."""
+    from legforge.bench import bench_optimize
+
+    exp = _experiment(file)
+    try:
+        r = bench_optimize(exp, policy, population, generations)
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(r, indent=2))
+        return
+    s, f = r["per_candidate_split_s"], r["floor_per_candidate_s"]
+    console.print(
+        f"one generation of {r['population']}: {r['generation_s']:.1f} s, "
+        f"{r['per_candidate_s']:.2f} s per candidate (sim {s['sim']:.2f}, policy "
+        f"{s['policy']:.2f}, PPO update {s['update']:.2f}); optimiser and bookkeeping "
+        f"{r['bookkeeping_share']:.2%}\n"
+        f"floor per candidate {f['total']:.2f} s (physics {f['physics']:.2f} at "
+        f"{r['physics_steps_per_s']:.0f} steps/s, PPO update {f['ppo_update']:.2f}); "
+        f"{r['above_floor']:.2f}x the floor\n"
+        f"{r['generations']} x {r['population']} candidates: {r['full_run_h']:.2f} h here",
+        highlight=False,
+    )
+
+
 def _print_summary(summary: dict, run_dir: Path) -> None:
     best = ", ".join(f"{k} = {v:.3f}" for k, v in summary["best_design"].items())
     imp = summary["improvement_percent"]

@@ -25,7 +25,7 @@ def test_validate_prints_one_line_summary(write_yaml):
     assert "valid" in result.stdout and "custom_quadruped" in result.stdout
 
 
-@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.yaml")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted(EXAMPLES.rglob("*.yaml")), ids=lambda p: p.name)
 def test_examples_validate(path):
     load_experiment(path)
 

@@ -254,3 +254,19 @@ def test_costmap_scores_a_grid_for_several_objectives(experiment, tmp_path):
     assert (out / "costmap_C_v.png").exists() and (out / "costmap_torque.png").exists()
     r = run_cli("report", out)
     assert r.returncode == 0, r.stderr
+
+
+def test_bench_optimize_and_train_commands(experiment):
+    path = experiment()
+    r = run_cli("bench", "optimize", path, "--population", "2", "--generations", "3", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["per_candidate_s"] > 0 and out["floor_per_candidate_s"]["total"] > 0
+    assert set(out["per_candidate_split_s"]) == {"sim", "policy", "update"}
+    assert out["full_run_h"] == pytest.approx((3 * 2 + 1) * out["per_candidate_s"] / 3600)
+    r = run_cli("bench", "train", path, "--iterations", "1", "--repeats", "1", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    for mode in ("naive", "meta"):
+        assert out[mode]["samples_per_s"] > 0 and out[mode]["ratio_to_env"] > 0
+    assert out["adaptation"]["wall_s"] > 0

@@ -1,0 +1,20 @@
+# Paper experiment 2: thigh and shank lengths for C_tau on steps mid
+# Belmonte-Baeza et al. 2022 settings: CMA-ES, 30 generations x 35 designs, U = 5 PPO
+# updates of T = 50 steps on 300 environments, 250 scoring transitions per environment.
+# Expected wall time on the 2-core CI machine: about HOURS_2D h (from `legforge bench
+# optimize` per-candidate time x 1051 evaluations; see BENCHMARKS.md).
+# Run: legforge run examples/paper/2d_C_tau_steps_mid.yaml
+robot:
+  type: custom_quadruped
+  design:
+    - type: thigh_length_scale
+    - type: shank_length_scale
+terrain: {type: steps, preset: mid}
+objective: {type: C_tau}
+optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
+adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
+evaluation:
+  num_envs: 300
+  steps: 250
+policy: custom_quadruped-2d
+seed: 0

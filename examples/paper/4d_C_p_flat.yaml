@@ -1,0 +1,22 @@
+# Paper experiment 3: lengths and gears for C_p on flat
+# Belmonte-Baeza et al. 2022 settings: CMA-ES, 30 generations x 35 designs, U = 5 PPO
+# updates of T = 50 steps on 300 environments, 250 scoring transitions per environment.
+# Expected wall time on the 2-core CI machine: about HOURS_4D h (from `legforge bench
+# optimize` per-candidate time x 1051 evaluations; see BENCHMARKS.md).
+# Run: legforge run examples/paper/4d_C_p_flat.yaml
+robot:
+  type: custom_quadruped
+  design:
+    - type: thigh_length_scale
+    - type: shank_length_scale
+    - type: hip_gear_ratio
+    - type: knee_gear_ratio
+terrain: {type: flat}
+objective: {type: C_p}
+optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
+adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
+evaluation:
+  num_envs: 300
+  steps: 250
+policy: custom_quadruped-4d
+seed: 0
