@@ -1,12 +1,18 @@
 """Fast adaptation and evaluation: one code path for training, evaluation and optimisation.
 
-``Adapter.adapt``: given policy weights and a design, take U PPO updates on T-step
-rollouts from N environments of that design, and return the adapted weights and
-the statistics of each update. Every call starts from the same random state, so
-two designs are adapted and scored under the same commands, terrain and seeds.
+``adapt_together`` takes U PPO updates (rsl-rl) on T-step rollouts for one or many
+candidates sharing one simulation batch, each candidate with its own PPO, optimiser and
+torch random stream; ``Adapter.adapt`` is its one-design form, used by ``evaluate``,
+``compare`` and meta-training's inner updates, and the optimisation's generation
+evaluator calls it for a whole population at once. Every call starts from the same
+random state, so designs are adapted and scored under the same commands, terrain and
+seeds.
 """
 
 from __future__ import annotations
+
+import time
+from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -15,7 +21,131 @@ from legforge.env import BatchEnv
 from legforge.learning import Learner, Stats
 
 
+@dataclass
+class Timing:
+    sim_s: float = 0.0
+    policy_s: float = 0.0
+    update_s: float = 0.0
+
+
+class EnvSlice:
+    """What rsl-rl's PPO needs to size itself: one candidate's share of the batch."""
+
+    def __init__(self, env: BatchEnv, index: int, size: int):
+        self.env, self.sl = env, slice(index * size, (index + 1) * size)
+        self.num_envs, self.num_actions = size, env.num_actions
+        self.max_episode_length = env.max_episode_length
+        self.episode_length_buf = env.episode_length_buf[self.sl]
+        self.device, self.cfg = env.device, env.cfg
+
+    def get_observations(self):
+        return self.env.get_observations()[self.sl]
+
+
+class _rng:
+    """Run a block on candidate ``c``'s own torch random stream."""
+
+    def __init__(self, states, c):
+        self.states, self.c = states, c
+
+    def __enter__(self):
+        self.saved = torch.get_rng_state()
+        torch.set_rng_state(self.states[self.c])
+
+    def __exit__(self, *exc):
+        self.states[self.c] = torch.get_rng_state()
+        torch.set_rng_state(self.saved)
+
+
+def make_learners(
+    env: BatchEnv, count: int, weights: dict, training, adaptation, device: str = "cpu"
+) -> list[Learner]:
+    """One PPO per candidate, each on its slice of ``env``, all starting from ``weights``."""
+    n = env.num_envs // count
+    learners = []
+    for c in range(count):
+        learner = Learner(
+            EnvSlice(env, c, n),
+            training,
+            adaptation.steps_per_env,
+            adaptation.learning_rate,
+            device,
+        )
+        prepare(learner, weights, adaptation.learning_rate)
+        learners.append(learner)
+    return learners
+
+
+def prepare(learner: Learner, weights: dict, learning_rate: float) -> None:
+    """Reset a learner to ``weights`` with a fresh Adam (our choice, in training as here)."""
+    learner.load(weights, optimizer=False)
+    learner.reset_optimizer()
+    learner.set_learning_rate(learning_rate)
+
+
+def adapt_together(
+    env: BatchEnv, learners: list[Learner], updates: int, seed: int, timing: Timing | None = None
+) -> list[list[Stats]]:
+    """U PPO updates for every learner on its slice; ``Stats`` per learner per update."""
+    timing = timing or Timing()
+    rng_states = [torch.Generator().manual_seed(seed).get_state() for _ in learners]
+    stats = [[] for _ in learners]
+    for _ in range(updates):
+        before = Timing(timing.sim_s, timing.policy_s, timing.update_s)
+        rollout = _collect(env, learners, rng_states, timing)
+        for c, learner in enumerate(learners):
+            t0 = time.perf_counter()
+            with _rng(rng_states, c):
+                rollout[c].losses = learner.alg.update()
+            timing.update_s += time.perf_counter() - t0
+        share = 1.0 / len(learners)
+        for c, s in enumerate(rollout):
+            s.sim_s = (timing.sim_s - before.sim_s) * share
+            s.policy_s = (timing.policy_s - before.policy_s) * share
+            s.update_s = (timing.update_s - before.update_s) * share
+            stats[c].append(s)
+    return stats
+
+
+def _collect(env, learners, rng_states, timing) -> list[Stats]:
+    """T steps of stochastic rollouts for every learner, into each one's rsl-rl storage."""
+    n = env.num_envs // len(learners)
+    steps = learners[0].steps
+    obs = env.get_observations()
+    out = [Stats(samples=steps * n) for _ in learners]
+    with torch.inference_mode():
+        for _ in range(steps):
+            t0 = time.perf_counter()
+            actions = []
+            for c, learner in enumerate(learners):
+                with _rng(rng_states, c):
+                    actions.append(learner.alg.act(obs[c * n : (c + 1) * n]))
+            t1 = time.perf_counter()
+            obs, rewards, dones, extras = env.step(torch.cat(actions))
+            t2 = time.perf_counter()
+            vel = env.signals["vel_error_mps"]
+            for c, learner in enumerate(learners):
+                sl = slice(c * n, (c + 1) * n)
+                learner.alg.process_env_step(
+                    obs[sl], rewards[sl], dones[sl], {"time_outs": extras["time_outs"][sl]}
+                )
+                s = out[c]
+                s.mean_reward += float(rewards[sl].mean()) / steps
+                s.vel_error_mps += float(vel[sl].mean()) / steps
+                s.episodes += int(dones[sl].sum())
+                s.falls += int(extras["fell"][sl].sum())
+            timing.policy_s += (t1 - t0) + (time.perf_counter() - t2)
+            timing.sim_s += t2 - t1
+        t0 = time.perf_counter()
+        for c, learner in enumerate(learners):
+            learner.alg.compute_returns(obs[c * n : (c + 1) * n])
+        timing.policy_s += time.perf_counter() - t0
+    return out
+
+
 class Adapter:
+    """Adapts policy weights to one design: U PPO updates of T-step rollouts on N envs."""
+
     def __init__(
         self,
         factory,
@@ -36,15 +166,11 @@ class Adapter:
 
     def adapt(self, weights: dict, design, updates: int | None = None) -> tuple[dict, list[Stats]]:
         updates = self.adaptation.updates if updates is None else updates
-        n = self.env.num_envs
         self.env.reseed(self.seed)
-        torch.manual_seed(self.seed)
-        self.env.set_designs(np.tile(np.asarray(design, float), (n, 1)))
-        self.learner.load(weights, optimizer=False)
-        self.learner.reset_optimizer()  # our choice: a fresh Adam per adaptation, as in training
-        self.learner.set_learning_rate(self.adaptation.learning_rate)
+        self.env.set_designs(np.tile(np.asarray(design, float), (self.env.num_envs, 1)))
+        prepare(self.learner, weights, self.adaptation.learning_rate)
+        stats = adapt_together(self.env, [self.learner], updates, self.seed)[0]
         self.learner.refresh_obs()
-        stats = [self.learner.iteration() for _ in range(updates)]
         return self.learner.state(), stats
 
 

@@ -11,36 +11,15 @@ depend on which candidates share its batch.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 
 import numpy as np
 import torch
 
+from legforge.adaptation import Timing, adapt_together, make_learners
 from legforge.env import BatchEnv
-from legforge.learning import Learner, resolve_device
+from legforge.learning import resolve_device
 
 WORST_COST = 1e12  # handed to the optimiser for a candidate whose simulations diverged
-
-
-class EnvSlice:
-    """What rsl-rl's PPO needs to size itself: one candidate's share of the batch."""
-
-    def __init__(self, env: BatchEnv, index: int, size: int):
-        self.env, self.sl = env, slice(index * size, (index + 1) * size)
-        self.num_envs, self.num_actions = size, env.num_actions
-        self.max_episode_length = env.max_episode_length
-        self.episode_length_buf = env.episode_length_buf[self.sl]
-        self.device, self.cfg = env.device, env.cfg
-
-    def get_observations(self):
-        return self.env.get_observations()[self.sl]
-
-
-@dataclass
-class Timing:
-    sim_s: float = 0.0
-    policy_s: float = 0.0
-    update_s: float = 0.0
 
 
 class GenerationEvaluator:
@@ -87,28 +66,9 @@ class GenerationEvaluator:
             groups=count,
             designs=np.repeat(np.stack(designs), n, axis=0),
         )
-        learners, rng_states = [], []
-        for c in range(count):
-            learner = Learner(
-                EnvSlice(env, c, n),
-                self.exp.training,
-                a.steps_per_env,
-                a.learning_rate,
-                self.device,
-            )
-            learner.load(self.weights, optimizer=False)
-            learner.reset_optimizer()
-            learners.append(learner)
-            rng_states.append(torch.Generator().manual_seed(seed).get_state())
-        adapt_rewards = np.zeros((count, a.updates))
-        for u in range(a.updates):
-            rewards = self._collect(env, learners, rng_states, a.steps_per_env, n, timing)
-            adapt_rewards[:, u] = rewards
-            for c, learner in enumerate(learners):
-                t0 = time.perf_counter()
-                with _rng(rng_states, c):
-                    learner.alg.update()
-                timing.update_s += time.perf_counter() - t0
+        learners = make_learners(env, count, self.weights, self.exp.training, a, self.device)
+        stats = adapt_together(env, learners, a.updates, seed, timing)
+        adapt_rewards = np.array([[s.mean_reward for s in per] for per in stats])
         signals = self._score(env, learners, e.steps, n, seed, timing)
         results = []
         wall = time.perf_counter() - t_start
@@ -148,35 +108,6 @@ class GenerationEvaluator:
             )
         return results
 
-    def _collect(self, env, learners, rng_states, steps, n, timing) -> np.ndarray:
-        """T steps of stochastic rollouts for every candidate; mean reward per candidate."""
-        obs = env.get_observations()
-        reward_sum = np.zeros(len(learners))
-        with torch.inference_mode():
-            for _ in range(steps):
-                t0 = time.perf_counter()
-                actions = []
-                for c, learner in enumerate(learners):
-                    with _rng(rng_states, c):
-                        actions.append(learner.alg.act(obs[c * n : (c + 1) * n]))
-                t1 = time.perf_counter()
-                obs, rewards, dones, extras = env.step(torch.cat(actions))
-                t2 = time.perf_counter()
-                time_outs = extras["time_outs"]
-                for c, learner in enumerate(learners):
-                    sl = slice(c * n, (c + 1) * n)
-                    learner.alg.process_env_step(
-                        obs[sl], rewards[sl], dones[sl], {"time_outs": time_outs[sl]}
-                    )
-                    reward_sum[c] += float(rewards[sl].mean())
-                timing.policy_s += (t1 - t0) + (time.perf_counter() - t2)
-                timing.sim_s += t2 - t1
-            t0 = time.perf_counter()
-            for c, learner in enumerate(learners):
-                learner.alg.compute_returns(obs[c * n : (c + 1) * n])
-            timing.policy_s += time.perf_counter() - t0
-        return reward_sum / steps
-
     def _score(self, env, learners, steps, n, seed, timing) -> dict[str, np.ndarray]:
         """The adapted policies' mean actions from fresh resets; signals ``(steps, envs, ...)``."""
         env.reseed(seed + 1)
@@ -200,18 +131,3 @@ class GenerationEvaluator:
                     record.setdefault(key, []).append(np.array(value, dtype=np.float32))
                 record.setdefault("fell", []).append(extras["fell"].copy())
         return {k: np.stack(v) for k, v in record.items()}
-
-
-class _rng:
-    """Run a block on candidate ``c``'s own torch random stream."""
-
-    def __init__(self, states, c):
-        self.states, self.c = states, c
-
-    def __enter__(self):
-        self.saved = torch.get_rng_state()
-        torch.set_rng_state(self.states[self.c])
-
-    def __exit__(self, *exc):
-        self.states[self.c] = torch.get_rng_state()
-        torch.set_rng_state(self.saved)

@@ -21,6 +21,7 @@ import numpy as np
 import torch
 import yaml
 
+from legforge.adaptation import adapt_together, prepare
 from legforge.builders import model_factory
 from legforge.checkpoints import load_checkpoint, save_checkpoint
 from legforge.env import BatchEnv
@@ -95,12 +96,11 @@ class Trainer:
         total = Stats()
         for design in sample_designs(self.factory, self.rng, meta.meta_batch):
             self.env.set_designs(np.tile(design, (t.num_envs, 1)))
+            prepare(learner, theta, meta.inner_learning_rate)
+            seed = int(self.rng.integers(2**31))
+            for s in adapt_together(self.env, [learner], meta.inner_steps, seed)[0]:
+                _accumulate(total, s)
             learner.refresh_obs()
-            learner.load(theta, optimizer=False)
-            learner.reset_optimizer()
-            learner.set_learning_rate(meta.inner_learning_rate)
-            for _ in range(meta.inner_steps):
-                _accumulate(total, learner.iteration())
             adapted = learner.state()
             learner.set_learning_rate(t.learning_rate)
             _accumulate(total, learner.iteration())  # post-adaptation rollout and PPO step
