@@ -12,16 +12,12 @@ def _eta(seconds: float) -> str:
     return f"{h:d}:{m:02d}:{s:02d}"
 
 
-class TrainingView:
-    """Iteration, reward, velocity error, fall rate, samples/s, time split, ETA."""
+class _View:
+    """A rich Live table on a terminal; ``self.live`` is None when output is redirected."""
 
-    def __init__(self, console, mode: str):
-        self.console, self.mode = console, mode
-        self.live = (
-            Live(console=console, refresh_per_second=2, transient=False)
-            if console.is_terminal
-            else None
-        )
+    def __init__(self, console):
+        self.console = console
+        self.live = Live(console=console, refresh_per_second=2) if console.is_terminal else None
 
     def __enter__(self):
         if self.live:
@@ -31,6 +27,14 @@ class TrainingView:
     def __exit__(self, *exc):
         if self.live:
             self.live.__exit__(*exc)
+
+
+class TrainingView(_View):
+    """Iteration, reward, velocity error, fall rate, samples/s, time split, ETA."""
+
+    def __init__(self, console, mode: str):
+        super().__init__(console)
+        self.mode = mode
 
     def update(self, report) -> None:
         s = report.stats
@@ -55,22 +59,13 @@ class TrainingView:
         self.live.update(table)
 
 
-class OptimizeView:
+class OptimizeView(_View):
     """Generation and candidate progress with ETA, the best design so far, the top five."""
 
     def __init__(self, console, names: list[str], objective: str):
-        self.console, self.names, self.objective = console, names, objective
-        self.live = Live(console=console, refresh_per_second=2) if console.is_terminal else None
+        super().__init__(console)
+        self.names, self.objective = names, objective
         self._last_gen = 0
-
-    def __enter__(self):
-        if self.live:
-            self.live.__enter__()
-        return self
-
-    def __exit__(self, *exc):
-        if self.live:
-            self.live.__exit__(*exc)
 
     def update(self, p) -> None:
         done_gens = p.generation + (p.done / p.total if p.total and p.done < p.total else 0)

@@ -1,0 +1,139 @@
+"""The benchmarks: ``legforge bench env | train | optimize``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+from legforge.cli import bench_app, console, experiment_file, fail
+from legforge.errors import UserError
+
+
+@bench_app.command("env")
+def bench_env_cmd(
+    robot: str = typer.Option("custom_quadruped", help="Robot plugin name."),
+    terrain: str = typer.Option("flat", help="Terrain plugin name."),
+    sims: str = typer.Option("64,256,1024", help="Numbers of simulations."),
+    threads: str = typer.Option("1,2", help="Thread counts."),
+    steps: int = typer.Option(25, help="Control steps per repeat."),
+    repeats: int = typer.Option(5, help="Repeats (the median is reported)."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """BatchEnv steps/s with random actions vs the raw physics rate of the same batch."""
+    from legforge.bench import bench_env
+
+    def show(row):
+        if not as_json:
+            console.print(
+                f"{row['num_sims']:5d} sims, {row['threads']} thread(s): "
+                f"env {row['env_steps_per_s']:9.0f} steps/s, physics "
+                f"{row['physics_steps_per_s']:9.0f} steps/s, ratio {row['ratio']:.2f}"
+            )
+
+    try:
+        result = bench_env(
+            robot,
+            terrain,
+            tuple(int(s) for s in sims.split(",")),
+            tuple(int(t) for t in threads.split(",")),
+            steps,
+            repeats,
+            progress=show,
+        )
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(result, indent=2))
+    else:
+        at = result["at"]
+        console.print(
+            f"[bold]{robot} on {terrain}, {at['num_sims']} sims, {at['threads']} threads:[/] "
+            f"{result['env_steps_per_s']:.0f} env steps/s, "
+            f"{result['physics_steps_per_s']:.0f} physics control steps/s "
+            f"(4 substeps), ratio {result['ratio']:.2f}"
+        )
+
+
+@bench_app.command("train")
+def bench_train_cmd(
+    file: Path = typer.Argument(None, help="Experiment file (default: paper settings, flat)."),
+    iterations: int = typer.Option(3, help="PPO iterations per naive repeat."),
+    repeats: int = typer.Option(3, help="Repeats (the median is reported)."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """Training samples/s (naive, meta) split into sim / policy / update; one adaptation's time."""
+    from legforge.bench import bench_train
+    from legforge.config import experiment_model
+
+    if file is not None:
+        exp = experiment_file(file)
+    else:
+        exp = experiment_model().model_validate(
+            {
+                "robot": {
+                    "type": "custom_quadruped",
+                    "design": [{"type": "thigh_length_scale"}, {"type": "shank_length_scale"}],
+                },
+                "terrain": {"type": "flat"},
+                "objective": {"type": "C_v"},
+            }
+        )
+
+    def show(mode, r):
+        if not as_json:
+            busy = r["sim_s"] + r["policy_s"] + r["update_s"]
+            console.print(
+                f"{mode:5s}: {r['samples_per_s']:7.0f} samples/s; sim {r['sim_s'] / busy:.0%}, "
+                f"policy {r['policy_s'] / busy:.0%}, update {r['update_s'] / busy:.0%}"
+            )
+
+    try:
+        result = bench_train(exp, iterations, repeats, progress=show)
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(result, indent=2))
+        return
+    a = result["adaptation"]
+    console.print(
+        f"env alone: {result['env_steps_per_s']:.0f} steps/s at {result['num_envs']} sims; "
+        f"naive training {result['naive']['ratio_to_env']:.0%} of it, "
+        f"meta {result['meta']['ratio_to_env']:.0%}\n"
+        f"one adaptation (U={a['updates']}, T={a['steps_per_env']}, N={a['num_envs']}): "
+        f"{a['wall_s']:.1f} s"
+    )
+
+
+@bench_app.command("optimize")
+def bench_optimize_cmd(
+    file: Path = typer.Argument(..., help="Experiment file (its protocol is measured)."),
+    policy: str = typer.Option(None, help="Meta-policy (default: the file's policy:)."),
+    population: int = typer.Option(35, help="Candidates in the measured generation."),
+    generations: int = typer.Option(30, help="Generations to extrapolate to."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """Wall time per candidate (sim / policy / PPO update), floor, full-run extrapolation."""
+    from legforge.bench import bench_optimize
+
+    exp = experiment_file(file)
+    try:
+        r = bench_optimize(exp, policy, population, generations)
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(r, indent=2))
+        return
+    s, f = r["per_candidate_split_s"], r["floor_per_candidate_s"]
+    console.print(
+        f"one generation of {r['population']}: {r['generation_s']:.1f} s, "
+        f"{r['per_candidate_s']:.2f} s per candidate (sim {s['sim']:.2f}, policy "
+        f"{s['policy']:.2f}, PPO update {s['update']:.2f}); optimiser and bookkeeping "
+        f"{r['bookkeeping_share']:.2%}\n"
+        f"floor per candidate {f['total']:.2f} s (physics {f['physics']:.2f} at "
+        f"{r['physics_steps_per_s']:.0f} steps/s, PPO update {f['ppo_update']:.2f}); "
+        f"{r['above_floor']:.2f}x the floor\n"
+        f"{r['generations']} x {r['population']} candidates: {r['full_run_h']:.2f} h here",
+        highlight=False,
+    )

@@ -1,0 +1,148 @@
+"""Commands of learning: train, evaluate, compare, render."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+from rich.table import Table
+
+from legforge.cli import app, console, experiment_file, fail
+from legforge.errors import UserError
+
+
+@app.command()
+def train(
+    file: Path = typer.Argument(..., help="Experiment YAML file."),
+    mode: str = typer.Option(None, help="specialised, naive or meta (default: the file's)."),
+    out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
+    resume: Path = typer.Option(None, help="Continue the run in this folder."),
+):
+    """Train a policy (PPO from rsl-rl; MAML for meta), checkpointing as it goes."""
+    from legforge.live import TrainingView
+    from legforge.training import open_run
+    from legforge.training import train as run_training
+
+    exp = experiment_file(file)
+    mode = mode or exp.training.mode
+    try:
+        run_dir, payload = open_run(exp, mode, file, out, resume)
+        console.print(f"training [bold]{mode}[/] policy, run folder {run_dir}")
+        with TrainingView(console, mode) as view:
+            last = run_training(exp, mode, run_dir, resume=payload, progress=view.update)
+    except UserError as exc:
+        fail(exc)
+    console.print(f"done: {last}")
+
+
+@app.command()
+def evaluate(
+    policy: str = typer.Option(..., help="Checkpoint path, run folder or shipped policy name."),
+    robot: str = typer.Option(None, help="Robot (must be the policy's)."),
+    sets: list[str] = typer.Option([], "--set", help="Design parameter NAME=VALUE (repeat)."),
+    terrain: str = typer.Option(None, help="NAME[:PRESET], e.g. hills:mid (default: policy's)."),
+    adapt: int = typer.Option(0, help="Also evaluate after this many adaptation updates."),
+    episodes: int = typer.Option(100, help="Episodes (one per simulation)."),
+    seconds: float = typer.Option(20.0, help="Episode length, s."),
+    seed: int = typer.Option(0, help="Seed of commands, terrain and resets."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """Reward, velocity tracking error and fall rate of a policy on one design."""
+    from legforge.evaluation import evaluate_command
+
+    try:
+        result = evaluate_command(policy, robot, sets, terrain, adapt, episodes, seconds, seed)
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(result, indent=2))
+        return
+    table = Table("policy", "mean reward", "vel error m/s", "fall rate", title=result["policy"])
+    rows = [("as trained", result)]
+    if "adapted" in result:
+        rows.append((f"adapted ({adapt} updates)", result["adapted"]))
+    for label, r in rows:
+        table.add_row(
+            label, f"{r['mean_reward']:.3f}", f"{r['vel_error_mps']:.3f}", f"{r['fall_rate']:.1%}"
+        )
+    console.print(table)
+
+
+@app.command()
+def compare(
+    file: Path = typer.Argument(..., help="Experiment file with a compare: section."),
+    out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
+):
+    """Meta vs naive (before and after adaptation) on a grid; meta vs specialised."""
+    import time
+
+    from legforge.compare import run_compare
+
+    exp = experiment_file(file)
+    out = out or Path(exp.output.dir).expanduser() / (
+        exp.output.name or f"{file.stem}-compare-{time.strftime('%Y%m%d-%H%M%S')}"
+    )
+
+    def show(i, n, row):
+        console.print(
+            f"[{i}/{n}] design {row['design']}: naive {row['naive']['mean_reward']:.3f} -> "
+            f"{row['naive_adapted']['mean_reward']:.3f}, meta {row['meta']['mean_reward']:.3f} "
+            f"-> {row['meta_adapted']['mean_reward']:.3f}",
+            highlight=False,
+        )
+
+    try:
+        result = run_compare(exp, out, progress=show)
+    except UserError as exc:
+        fail(exc)
+    table = Table(
+        "design", "naive", "naive adapted", "meta", "meta adapted", title="mean reward per step"
+    )
+    for row in result["grid"]:
+        table.add_row(
+            ", ".join(f"{v:.2f}" for v in row["design"]),
+            *(
+                f"{row[k]['mean_reward']:.3f}"
+                for k in ("naive", "naive_adapted", "meta", "meta_adapted")
+            ),
+        )
+    console.print(table)
+    for s in result["specialised"]:
+        console.print(
+            f"at {s['design']}: specialised {s['specialised']['mean_reward']:.3f}, "
+            f"meta adapted {s['meta_adapted']['mean_reward']:.3f}",
+            highlight=False,
+        )
+    console.print(
+        f"meta beats naive after adaptation at "
+        f"{result['meta_beats_naive_after_adaptation']} designs; results in {out}"
+    )
+
+
+@app.command()
+def render(
+    policy: str = typer.Option(..., help="Checkpoint path, run folder or shipped policy name."),
+    robot: str = typer.Option(None, help="Robot (must be the policy's)."),
+    sets: list[str] = typer.Option([], "--set", help="Design parameter NAME=VALUE (repeat)."),
+    out: Path = typer.Option(..., help="Output GIF file."),
+    seconds: float = typer.Option(4.0, help="Clip length, s."),
+    speed: float = typer.Option(0.6, help="Forward command, m/s."),
+):
+    """Render a short clip of a design walking (offscreen, MuJoCo with EGL)."""
+    from legforge.builders import parse_sets
+    from legforge.policy import design_with, load_policy
+    from legforge.render import render_gif
+
+    try:
+        pol = load_policy(policy)
+        if robot is not None and robot != pol.experiment.robot.type:
+            raise UserError(f"--robot {robot}: the policy is for '{pol.experiment.robot.type}'.")
+        from legforge.builders import design_dims
+
+        dims = design_dims(pol.experiment)
+        design = design_with(dims, parse_sets(sets, dims, pol.experiment.robot.type))
+        path = render_gif(pol, design, out, seconds=seconds, command=(speed, 0.0, 0.0))
+    except UserError as exc:
+        fail(exc)
+    console.print(f"wrote {path}")

@@ -1,0 +1,148 @@
+"""Commands of design optimisation: optimize, costmap, report, run."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import typer
+from rich.table import Table
+
+from legforge.cli import app, console, experiment_file, fail
+from legforge.errors import UserError
+
+
+def _print_summary(summary: dict, run_dir: Path) -> None:
+    best = ", ".join(f"{k} = {v:.3f}" for k, v in summary["best_design"].items())
+    imp = summary["improvement_percent"]
+    console.print(
+        f"best design: {best}\n"
+        f"{summary['objective']}: {summary['best_cost']:.4g} (nominal design "
+        f"{summary['nominal_cost']:.4g}; improvement {imp:.1f}% under the same protocol and "
+        f"seeds)\n"
+        f"{summary['evaluations']} evaluations; results and plots in {run_dir}",
+        highlight=False,
+    )
+
+
+def _optimize(file: Path, policy, out, resume) -> tuple[Path, dict]:
+    from legforge.live import OptimizeView
+    from legforge.optimization import default_run_dir
+    from legforge.optimization import optimize as run_optimize
+
+    exp = experiment_file(file)
+    run_dir = Path(resume) if resume else (out or default_run_dir(exp, file, "optimize"))
+    console.print(f"optimising {exp.robot.type} for {exp.objective.type}; run folder {run_dir}")
+    try:
+        with OptimizeView(console, exp.design_names, exp.objective.type) as view:
+            summary = run_optimize(
+                exp, run_dir, policy=policy, resume=resume is not None, progress=view.update
+            )
+    except UserError as exc:
+        fail(exc)
+    return run_dir, summary
+
+
+@app.command()
+def optimize(
+    file: Path = typer.Argument(..., help="Experiment YAML file."),
+    policy: str = typer.Option(None, help="Meta-policy (default: the file's policy:)."),
+    out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
+    resume: Path = typer.Option(None, help="Continue the run in this folder."),
+):
+    """Optimise the design: CMA-ES (or any optimizer plugin) over adapted-policy costs."""
+    run_dir, summary = _optimize(file, policy, out, resume)
+    _print_summary(summary, run_dir)
+
+
+@app.command()
+def costmap(
+    file: Path = typer.Argument(..., help="Experiment YAML file (2-D design space)."),
+    grid: str = typer.Option("12x12", help="Grid size NxM."),
+    policy: str = typer.Option(None, help="Meta-policy (default: the file's policy:)."),
+    objectives: str = typer.Option(
+        "C_v,C_tau,C_p,mcot,torque,power", help="Objectives to map, comma-separated."
+    ),
+    out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
+):
+    """Score every design of a grid for several objectives in one batch evaluation."""
+    from legforge.optimization import costmap as run_costmap
+    from legforge.optimization import default_run_dir
+    from legforge.report import report as make_report
+
+    exp = experiment_file(file)
+    try:
+        nx, _, ny = grid.lower().partition("x")
+        size = (int(nx), int(ny))
+    except ValueError:
+        fail(UserError(f"--grid {grid}: write NxM, e.g. 12x12."))
+    run_dir = out or default_run_dir(exp, file, "costmap")
+    names = [n.strip() for n in objectives.split(",") if n.strip()]
+    try:
+        from legforge.registry import get_registry
+
+        for n in names:
+            get_registry().get("objectives", n)
+        data = run_costmap(
+            exp,
+            run_dir,
+            size,
+            policy=policy,
+            objectives=names,
+            progress=lambda d, t: console.print(f"{d}/{t} designs scored"),
+        )
+        result = make_report(run_dir)
+    except UserError as exc:
+        fail(exc)
+    for name in data["objectives"]:
+        values = np.array(data["costs"][name])
+        iy, ix = np.unravel_index(np.argmin(values), values.shape)
+        console.print(
+            f"{name}: lowest {values.min():.4g} at {data['names'][0]} = "
+            f"{data['axes'][0][ix]:.3f}, {data['names'][1]} = {data['axes'][1][iy]:.3f}",
+            highlight=False,
+        )
+    console.print(f"plots: {', '.join(result['plots'])}")
+
+
+@app.command()
+def report(
+    run_dir: Path = typer.Argument(..., help="A run folder of optimize or costmap."),
+    costmap_dir: Path = typer.Option(None, "--costmap", help="A costmap run to draw under."),
+):
+    """Tables and plots from a run folder."""
+    from legforge.report import report as make_report
+
+    try:
+        result = make_report(run_dir, costmap_dir)
+    except UserError as exc:
+        fail(exc)
+    if result["summary"]:
+        _print_summary(result["summary"], run_dir)
+    if result["top"]:
+        names = result["summary"]["names"] if result["summary"] else result["top"][0]["names"]
+        table = Table("rank", *names, "cost", "generation", title="best candidates")
+        for i, r in enumerate(result["top"], 1):
+            table.add_row(
+                str(i), *(f"{v:.3f}" for v in r["design"]), f"{r['cost']:.4g}", str(r["generation"])
+            )
+        console.print(table)
+    console.print(f"plots: {', '.join(result['plots'])}")
+
+
+@app.command()
+def run(
+    file: Path = typer.Argument(..., help="Experiment YAML file."),
+    policy: str = typer.Option(None, help="Meta-policy (default: the file's policy:)."),
+    out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
+):
+    """Optimise, make the report, print the summary."""
+    from legforge.report import report as make_report
+
+    run_dir, summary = _optimize(file, policy, out, None)
+    try:
+        result = make_report(run_dir)
+    except UserError as exc:
+        fail(exc)
+    _print_summary(summary, run_dir)
+    console.print(f"plots: {', '.join(result['plots'])}")
