@@ -71,15 +71,20 @@ class AdaptationConfig(Section):
 
     updates: int = Field(5, ge=0, description="PPO updates U.")
     steps_per_env: int = Field(50, ge=1, description="Rollout length T per update.")
-    num_envs: int = Field(300, ge=1, description="Parallel simulations N.")
+    num_envs: int = Field(
+        300, ge=1, description="Parallel simulations N (a candidate is scored on the same ones)."
+    )
     learning_rate: float = Field(5e-4, gt=0, description="Adam step size.")
 
 
 class EvaluationConfig(Section):
     """Scoring an (adapted) policy on a design."""
 
-    num_envs: int = Field(300, ge=1, description="Parallel simulations.")
-    steps: int = Field(250, ge=1, description="Scoring transitions per environment.")
+    steps: int = Field(
+        250,
+        ge=1,
+        description="Scoring transitions per environment (on the adaptation's environments).",
+    )
     commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
 
 

@@ -175,7 +175,7 @@ def _summary(exp, folder, evaluator, history, policy) -> dict:
         "protocol": {
             "adaptation": exp.adaptation.model_dump(),
             "scoring_steps": exp.evaluation.steps,
-            "num_envs": exp.evaluation.num_envs,
+            "num_envs": exp.adaptation.num_envs,
             "seed": exp.seed,
         },
     }

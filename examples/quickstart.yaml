@@ -1,23 +1,18 @@
-# Quickstart: the 2-D length design of custom_quadruped on flat ground, scored by C_v.
+# Quickstart: thigh and shank lengths of custom_quadruped on flat ground, for velocity
+# tracking (C_v), with the shipped meta-policy custom_quadruped-2d-flat.
+# A small protocol (4 generations of 8 designs, U = 3 adaptation updates of 40 steps on
+# 64 environments, 150 scoring steps) so that it finishes in a few minutes on 2 cores;
+# the paper's protocol is in examples/paper/.
+# Run: legforge run examples/quickstart.yaml
 robot:
   type: custom_quadruped
   design:
     - type: thigh_length_scale
     - type: shank_length_scale
-terrain:
-  type: flat
-objective:
-  type: C_v
-optimizer:
-  type: cmaes
-  generations: 3
-  population: 6
-  sigma: 0.3
-adaptation:
-  updates: 2
-  steps_per_env: 24
-  num_envs: 64
-evaluation:
-  num_envs: 64
-  steps: 100
-seed: 1
+terrain: {type: flat}
+objective: {type: C_v}
+optimizer: {type: cmaes, generations: 4, population: 8, sigma: 0.3}
+adaptation: {updates: 3, steps_per_env: 40, num_envs: 64}
+evaluation: {steps: 150}
+policy: custom_quadruped-2d-flat
+seed: 0

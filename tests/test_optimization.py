@@ -36,7 +36,7 @@ TRAIN = {
         "meta": {"meta_batch": 2},
     },
     "adaptation": {"updates": 1, "steps_per_env": 6, "num_envs": 8},
-    "evaluation": {"num_envs": 8, "steps": 10},
+    "evaluation": {"steps": 10},
     "seed": 2,
 }
 

@@ -14,7 +14,6 @@ objective: {type: C_tau}
 optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
 adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
 evaluation:
-  num_envs: 300
   steps: 250
 policy: custom_quadruped-2d
 seed: 0

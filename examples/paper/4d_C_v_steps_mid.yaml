@@ -16,7 +16,6 @@ objective: {type: C_v}
 optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
 adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
 evaluation:
-  num_envs: 300
   steps: 250
 policy: custom_quadruped-4d
 seed: 0

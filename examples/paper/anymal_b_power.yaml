@@ -15,7 +15,6 @@ objective: {type: power}
 optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
 adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
 evaluation:
-  num_envs: 300
   steps: 250
   commands:
     v_x_mps: [0.36, 0.36]   # Vitruvio's forward command
