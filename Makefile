@@ -25,4 +25,4 @@ test: install lint
 	$(VENV)/bin/pytest -q
 
 demo: install
-	$(VENV)/bin/legforge plugins
+	$(VENV)/bin/legforge run examples/quickstart.yaml

@@ -71,8 +71,9 @@ class OptimizeView(_View):
         done_gens = p.generation + (p.done / p.total if p.total and p.done < p.total else 0)
         eta = p.elapsed_s / done_gens * (p.generations - done_gens) if done_gens > 0 else 0.0
         top = sorted(p.evaluations, key=lambda r: r["cost"])[:5]
+        shown = p.generation if p.done == p.total else p.generation + 1  # the one running
         head = (
-            f"generation {min(p.generation + 1, p.generations)}/{p.generations}, "
+            f"generation {shown}/{p.generations}, "
             f"candidates {p.done}/{p.total}, elapsed {_eta(p.elapsed_s)}, ETA {_eta(eta)}"
         )
         if top:

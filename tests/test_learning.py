@@ -231,3 +231,21 @@ def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
     frames = imageio.mimread(gif)
     assert len(frames) >= 5 and frames[0].shape[2] in (3, 4)
     assert np.ptp(np.asarray(frames[0], float)) > 0  # not a blank image
+
+
+def test_shipped_policy_loads_by_name():
+    r = run_cli(
+        "evaluate",
+        "--policy",
+        "custom_quadruped-2d-flat",
+        "--episodes",
+        "2",
+        "--seconds",
+        "0.5",
+        "--json",
+    )
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["policy"].endswith("custom_quadruped-2d-flat.pt") and out["episodes"] == 2
+    r = run_cli("evaluate", "--policy", "custom_quadruped-2d-flt")
+    assert r.returncode == 2 and "shipped: custom_quadruped-2d-flat" in r.stderr

@@ -132,9 +132,11 @@ def test_optimizers_minimise_in_bounds(name, config):
     assert np.sum((best - target) ** 2) < first
 
 
-def test_cmaes_starts_at_the_nominal_design():
-    designs = make_opt("cmaes", population=20, generations=1, sigma=0.1).ask()
-    assert np.linalg.norm(np.mean(designs, axis=0) - 1.0) < 0.06
+def test_cmaes_starts_at_the_nominal_design_with_the_set_step():
+    designs = np.array(make_opt("cmaes", population=400, generations=1, sigma=0.25).ask())
+    assert np.linalg.norm(designs.mean(axis=0) - 1.0) < 0.03
+    # sigma is in units of the box's half-width (0.4 here)
+    np.testing.assert_allclose(designs.std(axis=0), 0.25 * 0.4, rtol=0.15)
 
 
 def test_grid_asks_every_point_once():

@@ -6,6 +6,7 @@ the starting point. Designs handed out and taken back are in the user's units.
 
 from __future__ import annotations
 
+import abc
 import itertools
 
 import nevergrad as ng
@@ -19,16 +20,20 @@ from legforge.api import Optimizer, OptimizerConfig
 class _Nevergrad(Optimizer):
     """Shared ask / tell over a nevergrad optimizer in the normalised box."""
 
+    @abc.abstractmethod
     def _make(self, parametrization) -> ng.optimizers.base.Optimizer:
-        raise NotImplementedError
+        """The nevergrad optimizer over ``parametrization``."""
 
     def __init__(self, config=None, **kwargs):
         super().__init__(config, **kwargs)
-        param = ng.p.Array(init=self._to_unit(self.nominal), lower=-1.0, upper=1.0)
+        param = self._parametrization()
         param.random_state = np.random.RandomState(self.seed)
         self._opt = self._make(param)
         self._asked: list = []
         self._best = (np.inf, self.nominal.copy())
+
+    def _parametrization(self):
+        return ng.p.Array(init=self._to_unit(self.nominal), lower=-1.0, upper=1.0)
 
     def _to_unit(self, x):
         return 2.0 * (np.asarray(x, float) - self.low) / (self.high - self.low) - 1.0
@@ -64,6 +69,12 @@ class CMAES(_Nevergrad):
 
     name = "cmaes"
     Config = CMAESConfig
+
+    def _parametrization(self):
+        # Unbounded, so that the initial step is sigma times the half-width of the box
+        # (nevergrad's bounded arrays shrink it about threefold); proposals outside the
+        # box are clipped to it when evaluated, and told with the clipped design's cost.
+        return ng.p.Array(init=self._to_unit(self.nominal))
 
     def _make(self, param):
         family = ng.families.ParametrizedCMA(
