@@ -93,6 +93,7 @@ def optimize(
         folder.create(config)
     evaluator, pol = _evaluator(exp, policy)
     optimizer = make_optimizer(exp)
+    executor = get_registry().create("executors", exp.executor)
     recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}
     start = time.perf_counter()
     generations = exp.optimizer.generations
@@ -120,7 +121,10 @@ def optimize(
                         Progress(g, generations, history, time.perf_counter() - start, done, total)
                     )
 
-            results = evaluator.evaluate([designs[i] for i in todo], seed=exp.seed, progress=tick)
+            chunk = [designs[i] for i in todo]
+            # one task: the whole generation in one simulation batch (executors with workers
+            # split it; a candidate's cost does not depend on its batch)
+            results = executor.map(_Evaluate(evaluator, exp.seed, tick), [chunk])[0]
             for i, res in zip(todo, results, strict=True):
                 record = {
                     "generation": g,
@@ -146,9 +150,20 @@ def optimize(
                     len(designs),
                 )
             )
+    executor.close()
     summary = _summary(exp, folder, evaluator, history, pol)
     folder.write_json("summary.json", summary)
     return summary
+
+
+class _Evaluate:
+    """A generation's candidates to their results (the task an executor runs)."""
+
+    def __init__(self, evaluator, seed: int, progress=None):
+        self.evaluator, self.seed, self.progress = evaluator, seed, progress
+
+    def __call__(self, designs):
+        return self.evaluator.evaluate(designs, seed=self.seed, progress=self.progress)
 
 
 def _summary(exp, folder, evaluator, history, policy) -> dict:

@@ -182,6 +182,8 @@ def _mean(total: Stats, parts: int) -> Stats:
 
 def open_run(exp, mode: str, source: Path, out: Path | None, resume: Path | None):
     """The run folder and, when resuming, its last checkpoint (refused if it differs)."""
+    if mode not in MODES:
+        raise UserError(f"--mode {mode}: choose one of {', '.join(MODES)}.")
     if resume is not None:
         run_dir = Path(resume).expanduser()
         payload = load_checkpoint(run_dir / "checkpoints" / "last.pt")
