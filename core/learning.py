@@ -13,7 +13,6 @@ import io
 import time
 from dataclasses import dataclass, field
 
-import numpy as np
 import torch
 from rsl_rl.algorithms import PPO
 
@@ -189,8 +188,3 @@ def parameter_names(learner: Learner) -> dict[str, set[str]]:
         "actor": {n for n, _ in learner.alg.actor.named_parameters()},
         "critic": {n for n, _ in learner.alg.critic.named_parameters()},
     }
-
-
-def seed_everything(seed: int) -> None:
-    torch.manual_seed(seed)
-    np.random.seed(seed % 2**32)

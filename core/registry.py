@@ -139,9 +139,3 @@ def get_registry() -> Registry:
         registry.load_entry_points()
         _registry = registry
     return _registry
-
-
-def reset_registry() -> None:
-    """Forget the loaded plugins (after installing or removing a plugin package)."""
-    global _registry
-    _registry = None
