@@ -18,6 +18,7 @@ def train(
     mode: str = typer.Option(None, help="specialised, naive or meta (default: the file's)."),
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
     resume: Path = typer.Option(None, help="Continue the run in this folder."),
+    iterations: int = typer.Option(None, help="Override training.iterations (e.g. to extend)."),
 ):
     """Train a policy (PPO from rsl-rl; MAML for meta), checkpointing as it goes."""
     from legforge.live import TrainingView
@@ -26,6 +27,11 @@ def train(
 
     exp = experiment_file(file)
     mode = mode or exp.training.mode
+    if iterations is not None:
+        if iterations < 1:
+            fail(UserError(f"--iterations {iterations}: give a positive number."))
+        training = exp.training.model_copy(update={"iterations": iterations})
+        exp = exp.model_copy(update={"training": training})
     try:
         run_dir, payload = open_run(exp, mode, file, out, resume)
         console.print(f"training [bold]{mode}[/] policy, run folder {run_dir}")

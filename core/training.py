@@ -180,6 +180,17 @@ def _mean(total: Stats, parts: int) -> Stats:
     return total
 
 
+# A resumed run may be given a larger budget or another checkpoint interval; everything
+# else must be the experiment it was started with.
+BUDGET_KEYS = ("iterations", "checkpoint_every")
+
+
+def _identity(experiment: dict) -> dict:
+    data = {k: v for k, v in experiment.items() if k != "output"}
+    data["training"] = {k: v for k, v in data["training"].items() if k not in BUDGET_KEYS}
+    return data
+
+
 def open_run(exp, mode: str, source: Path, out: Path | None, resume: Path | None):
     """The run folder and, when resuming, its last checkpoint (refused if it differs)."""
     if mode not in MODES:
@@ -191,8 +202,7 @@ def open_run(exp, mode: str, source: Path, out: Path | None, resume: Path | None
             raise UserError(
                 f"--resume {run_dir}: that run trains mode '{payload['mode']}', not '{mode}'."
             )
-        saved = payload["experiment"]
-        now = experiment_dict(exp)
+        saved, now = _identity(payload["experiment"]), _identity(experiment_dict(exp))
         if saved != now:
             diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
             raise UserError(
@@ -215,6 +225,10 @@ def open_run(exp, mode: str, source: Path, out: Path | None, resume: Path | None
 def train(exp, mode: str, run_dir: Path, resume: dict | None = None, progress=None) -> Path:
     """Train to ``exp.training.iterations``, checkpointing; returns the last checkpoint."""
     trainer = Trainer(exp, mode, run_dir, resume=resume)
+    if resume is not None:  # a resume may extend the budget: record the file it ran with
+        (Path(run_dir) / "config.yaml").write_text(
+            yaml.safe_dump(experiment_dict(exp), sort_keys=False)
+        )
     from torch.utils.tensorboard import SummaryWriter
 
     writer = SummaryWriter(str(Path(run_dir) / "tb"))

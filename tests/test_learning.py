@@ -85,9 +85,9 @@ def test_resume_continues_from_the_saved_iteration_with_identical_weights(tiny, 
     run_dir, _ = open_run(exp, "naive", path, tmp_path / "run", None)
     train(exp, "naive", run_dir)
     saved = load_checkpoint(run_dir / "checkpoints" / "last.pt")
-    path, longer = tiny(training={**TINY["training"], "iterations": 4})
+    path, other = tiny(training={**TINY["training"], "learning_rate": 1e-3})
     with pytest.raises(UserError, match="different experiment"):
-        open_run(longer, "naive", path, None, run_dir)
+        open_run(other, "naive", path, None, run_dir)
     # the same experiment resumes: weights equal the checkpoint's, iterations continue
     _, same = tiny()
     run_dir2, payload = open_run(same, "naive", path, None, run_dir)
@@ -99,6 +99,10 @@ def test_resume_continues_from_the_saved_iteration_with_identical_weights(tiny, 
     assert trainer.iteration == 3
     with pytest.raises(UserError, match="mode 'naive', not 'meta'"):
         open_run(same, "meta", path, None, run_dir)
+    # a resume may extend the budget
+    path, longer = tiny(training={**TINY["training"], "iterations": 3})
+    train(longer, "naive", run_dir, resume=open_run(longer, "naive", path, None, run_dir)[1])
+    assert load_checkpoint(run_dir)["iteration"] == 3
 
 
 def test_cli_resume_after_training_finishes_the_plan(tiny, tmp_path):
