@@ -43,6 +43,10 @@ class Plugin(abc.ABC):
         state["config"] = self.config.model_dump(mode="json")
         return state
 
+    def __setstate__(self, state):
+        config = {k: v for k, v in state["config"].items() if k != "type"}
+        self.__dict__.update({**state, "config": type(self).Config.model_validate(config)})
+
     @classmethod
     def description(cls) -> str:
         """First line of the class's own docstring (not inherited)."""

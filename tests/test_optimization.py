@@ -139,6 +139,17 @@ def test_cmaes_starts_at_the_nominal_design_with_the_set_step():
     np.testing.assert_allclose(designs.std(axis=0), 0.25 * 0.4, rtol=0.15)
 
 
+def test_a_pickled_optimizer_carries_on():
+    import pickle
+
+    opt = make_opt("cmaes", population=4, generations=3, sigma=0.3)
+    designs = opt.ask()
+    opt.tell(designs, [float(np.sum(d)) for d in designs])
+    copy = pickle.loads(pickle.dumps(opt))
+    assert copy.config.population == 4
+    np.testing.assert_allclose(np.array(copy.ask()), np.array(opt.ask()))
+
+
 def test_grid_asks_every_point_once():
     opt = make_opt("grid", points=[3, 4])
     designs = opt.ask()
