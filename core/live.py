@@ -39,7 +39,7 @@ class TrainingView(_View):
     def update(self, report) -> None:
         s = report.stats
         done = report.iteration
-        eta = report.elapsed_s / max(done, 1) * (report.total - done)
+        eta = report.elapsed_s / max(done - report.start, 1) * (report.total - done)
         busy = max(s.sim_s + s.policy_s + s.update_s, 1e-9)
         fields = {
             "iteration": f"{done}/{report.total}",
@@ -69,7 +69,8 @@ class OptimizeView(_View):
 
     def update(self, p) -> None:
         done_gens = p.generation + (p.done / p.total if p.total and p.done < p.total else 0)
-        eta = p.elapsed_s / done_gens * (p.generations - done_gens) if done_gens > 0 else 0.0
+        ran = done_gens - p.start
+        eta = p.elapsed_s / ran * (p.generations - done_gens) if ran > 0 else 0.0
         top = sorted(p.evaluations, key=lambda r: r["cost"])[:5]
         shown = p.generation if p.done == p.total else p.generation + 1  # the one running
         head = (

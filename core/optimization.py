@@ -31,6 +31,7 @@ class Progress:
     elapsed_s: float = 0.0
     done: int = 0
     total: int = 0
+    start: int = 0  # generations replayed from the run folder (they took no time)
 
 
 def run_config(exp) -> dict:
@@ -98,6 +99,7 @@ def optimize(
     start = time.perf_counter()
     generations = exp.optimizer.generations
     history: list[dict] = []
+    first_new = 0
     for g in range(generations):
         designs = optimizer.ask()
         if not designs:
@@ -113,13 +115,14 @@ def optimize(
                     f"the optimiser now asks {list(d)}; the run cannot be replayed (was the "
                     f"optimiser or its version changed?). Start a new run."
                 )
+        if not todo and first_new == g:
+            first_new = g + 1  # replayed from the run folder
         if todo:
 
-            def tick(done, total, g=g):
+            def tick(done, total, g=g, first_new=first_new):
                 if progress:
-                    progress(
-                        Progress(g, generations, history, time.perf_counter() - start, done, total)
-                    )
+                    elapsed = time.perf_counter() - start
+                    progress(Progress(g, generations, history, elapsed, done, total, first_new))
 
             chunk = [designs[i] for i in todo]
             # one task: the whole generation in one simulation batch (executors with workers
@@ -148,6 +151,7 @@ def optimize(
                     time.perf_counter() - start,
                     len(designs),
                     len(designs),
+                    first_new,
                 )
             )
     executor.close()

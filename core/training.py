@@ -39,6 +39,7 @@ class IterationReport:
     stats: Stats
     wall_s: float
     elapsed_s: float
+    start: int = 0  # the iteration this process started from (a resume)
 
 
 def sample_designs(factory, rng: np.random.Generator, n: int) -> np.ndarray:
@@ -234,7 +235,7 @@ def train(exp, mode: str, run_dir: Path, resume: dict | None = None, progress=No
     writer = SummaryWriter(str(Path(run_dir) / "tb"))
     log = (Path(run_dir) / "train.jsonl").open("a")
     total = exp.training.iterations
-    start = time.perf_counter()
+    start, first = time.perf_counter(), trainer.iteration
     try:
         while trainer.iteration < total:
             t0 = time.perf_counter()
@@ -256,7 +257,12 @@ def train(exp, mode: str, run_dir: Path, resume: dict | None = None, progress=No
             if progress is not None:
                 progress(
                     IterationReport(
-                        trainer.iteration, total, stats, wall, time.perf_counter() - start
+                        trainer.iteration,
+                        total,
+                        stats,
+                        wall,
+                        time.perf_counter() - start,
+                        first,
                     )
                 )
     finally:
