@@ -18,3 +18,25 @@ def test_every_hook_is_documented_in_readme():
 def test_readme_shows_ci_test_command():
     assert "make test" in (ROOT / ".ci" / "run").read_text()
     assert "make test" in (ROOT / "README.md").read_text()
+
+
+def test_every_command_in_the_readme_exists():
+    from typer.testing import CliRunner
+
+    from legforge import cli
+
+    cli._register()
+    readme = (ROOT / "README.md").read_text()
+    table = readme.split("## Commands", 1)[1].split("\n\n", 2)[1]
+    commands = re.findall(r"^\| `legforge ([a-z]+)(?: ([a-z\\|]+))?", table, flags=re.M)
+    assert len(commands) == 13
+    runner = CliRunner()
+    checked = []
+    for name, sub in commands:
+        subs = [s for s in sub.split("\\|") if s] if name == "bench" else [""]
+        for s in subs:
+            args = [name, s, "--help"] if s else [name, "--help"]
+            result = runner.invoke(cli.app, args)
+            checked.append(args)
+            assert result.exit_code == 0, (args, result.output)
+    assert ["bench", "optimize", "--help"] in checked
