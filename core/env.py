@@ -327,7 +327,11 @@ class BatchEnv(VecEnv):
         episode_stats = {"fall_rate": fell[done].mean() if done.any() else 0.0}
         reset_ids = np.flatnonzero(done)
         self.reset_idx(reset_ids)
-        obs = self.get_observations()
+        if len(reset_ids):  # only the reset environments' state changed
+            fresh = self._state(reset_ids)
+            for key, value in fresh.items():
+                state[key][reset_ids] = value
+        obs = self.get_observations(state)
         extras = {
             "time_outs": torch.from_numpy(time_out.astype(np.float32)),
             "log": {
@@ -349,28 +353,26 @@ class BatchEnv(VecEnv):
 
     # --- state, reward, signals, observations ---------------------------------------
 
-    def _state(self) -> dict[str, np.ndarray]:
-        quat = self.qpos[:, 3:7]
-        v_b = quat_rotate_inverse(quat, self.qvel[:, 0:3])
-        w_b = self.qvel[:, 3:6]  # the free joint's angular velocity is in the body frame
-        gravity_b = quat_rotate_inverse(quat, np.tile([0.0, 0.0, -1.0], (self.num_envs, 1)))
-        sensors = self.sensordata
-        foot_contact = sensors[:, self.foot_sensor] > 0
-        other_contact = sensors[:, self.other_sensor] > 0
-        feet = self.xpos[:, self.foot_body]  # (n, 4, 3)
-        base_ground = self.ground.height_at(self.qpos[:, :2]) if self.ground else 0.0
-        vel_error = np.linalg.norm(self.cmd[:, :2] - v_b[:, :2], axis=1)
+    def _state(self, rows=slice(None)) -> dict[str, np.ndarray]:
+        """Base velocities, gravity, feet and contacts of the environments ``rows``."""
+        qpos, qvel, sensors = self.qpos[rows], self.qvel[rows], self.sensordata[rows]
+        quat = qpos[:, 3:7]
+        v_b = quat_rotate_inverse(quat, qvel[:, 0:3])
+        w_b = qvel[:, 3:6].copy()  # the free joint's angular velocity is in the body frame
+        gravity_b = quat_rotate_inverse(quat, np.tile([0.0, 0.0, -1.0], (len(quat), 1)))
+        base_ground = self.ground.height_at(qpos[:, :2]) if self.ground else 0.0
+        cmd = self.cmd[rows]
         return {
             "v_b": v_b,
             "w_b": w_b,
             "gravity_b": gravity_b,
-            "feet": feet,
-            "foot_contact": foot_contact,
-            "other_contact": other_contact,
+            "feet": self.xpos[rows][:, self.foot_body],  # (n, 4, 3)
+            "foot_contact": sensors[:, self.foot_sensor] > 0,
+            "other_contact": sensors[:, self.other_sensor] > 0,
             "base_contact": sensors[:, self.base_sensor] > 0,
-            "height": self.qpos[:, 2] - base_ground,
-            "vel_error": vel_error,
-            "yaw_error": np.abs(self.cmd[:, 2] - w_b[:, 2]),
+            "height": qpos[:, 2] - base_ground,
+            "vel_error": np.linalg.norm(cmd[:, :2] - v_b[:, :2], axis=1),
+            "yaw_error": np.abs(cmd[:, 2] - w_b[:, 2]),
         }
 
     def _reward_terms(self, s, tau, prev_q_des) -> dict[str, np.ndarray]:
@@ -401,8 +403,8 @@ class BatchEnv(VecEnv):
             "diverged": diverged,
         }
 
-    def get_observations(self) -> TensorDict:
-        s = self._state()
+    def get_observations(self, state: dict | None = None) -> TensorDict:
+        s = self._state() if state is None else state
         n = self.num_envs
         feet = s["feet"]
         scan_xy = feet[:, :, None, :2] + SCAN_XY  # (n, 4, 9, 2)
