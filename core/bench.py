@@ -89,7 +89,7 @@ def bench_env(
         "terrain": terrain,
         "steps": steps,
         "repeats": repeats,
-        "substeps": 4,
+        "substeps": env.substeps,
         "env_steps_per_s": head["env_steps_per_s"],
         "physics_steps_per_s": head["physics_steps_per_s"],
         "ratio": head["ratio"],

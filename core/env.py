@@ -132,9 +132,6 @@ class BatchEnv(VecEnv):
         self.foot_body = [
             mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{leg}_FOOT") for leg in LEGS
         ]
-        self.haa_body = [
-            mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{leg}_HIP") for leg in LEGS
-        ]
         self.foot_sensor = [sensor(f"{leg}_foot_contact") for leg in LEGS]
         self.other_sensor = [sensor(name) for name in OTHER_BODIES] + [sensor("base_contact")]
         self.base_sensor = sensor("base_contact")

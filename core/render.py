@@ -48,7 +48,7 @@ def render_gif(
     learner = Learner(env, exp.training, steps=1)
     learner.load(policy.weights, optimizer=False)
     spec = factory.spec(design)
-    tex = spec.add_texture(
+    spec.add_texture(
         name="grid",
         type=mujoco.mjtTexture.mjTEXTURE_2D,
         builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
@@ -59,7 +59,6 @@ def render_gif(
     )
     spec.add_material(name="grid", textures=["", "grid"], texrepeat=[8, 8], reflectance=0.1)
     spec.geom("ground").material = "grid"
-    del tex
     spec.worldbody.add_light(
         name="sun",
         pos=[0, 0, 6],
