@@ -58,17 +58,27 @@ def parse_sets(sets: list[str], dims: list[DesignDim], robot_name: str) -> dict[
 
 
 def terrain_field(
-    exp, registry: Registry | None = None, *, curriculum_levels: int = 0, seed: int | None = None
+    exp,
+    registry: Registry | None = None,
+    *,
+    curriculum_levels: int = 0,
+    seed: int | None = None,
+    sections: list | None = None,
 ) -> TerrainField:
-    """The ground of an experiment: its terrain at its difficulty, or curriculum rows."""
+    """The ground of an experiment: its terrain(s) at their difficulty, or curriculum rows."""
     registry = registry or get_registry()
-    terrain = registry.create("terrains", exp.terrain)
+    terrains = [registry.create("terrains", s) for s in (sections or [exp.terrain])]
     levels = (
         [(i + 0.5) / curriculum_levels for i in range(curriculum_levels)]
         if curriculum_levels
-        else [terrain.difficulty]
+        else [terrains[0].difficulty]
     )
-    return TerrainField([terrain], levels, seed=exp.seed if seed is None else seed)
+    return TerrainField(terrains, levels, seed=exp.seed if seed is None else seed)
+
+
+def training_terrains(exp) -> list:
+    """The terrain sections a training mixes: ``training.terrains``, else the experiment's."""
+    return list(getattr(exp.training, "terrains", None) or [exp.terrain])
 
 
 def model_factory(exp, registry: Registry | None = None, **ground) -> ModelFactory:

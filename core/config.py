@@ -63,6 +63,11 @@ class TrainingConfig(Section):
     meta: MetaConfig = Field(default_factory=MetaConfig, description="MAML settings.")
     commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
     checkpoint_every: int = Field(50, ge=1, description="Iterations between checkpoints.")
+    init_policy: str | None = Field(
+        None,
+        description="Start from this policy's actor and critic (shipped name, checkpoint or "
+        "run folder) instead of random weights: a fine-tune, e.g. onto more terrains.",
+    )
     device: str = Field("auto", description="Torch device: auto (CUDA if present), cpu, cuda.")
 
 
@@ -219,6 +224,22 @@ def build_experiment_model(registry: Registry) -> type[ExperimentBase]:
                 union,
                 Field(default, validate_default=True, description=f"The {kind[:-1]} section."),
             )
+    terrain = _union(registry, "terrains")
+    if terrain is not None:
+        training = create_model(
+            "TrainingSection",
+            __base__=TrainingConfig,
+            terrains=(
+                list[terrain] | None,
+                Field(
+                    None,
+                    description="Terrains mixed during training, each its own curriculum "
+                    "columns (default: the experiment's terrain).",
+                ),
+            ),
+        )
+        training.__doc__ = TrainingConfig.__doc__
+        fields["training"] = (training, Field(default_factory=training, description="Training."))
     model = create_model("Experiment", __base__=ExperimentBase, **fields)
     model.registry = registry
     return model

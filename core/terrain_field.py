@@ -30,7 +30,8 @@ class TerrainField:
         self.terrains = terrains
         self.levels = np.asarray(levels, dtype=float)
         self.tile_m, self.cell_m, self.border_m = tile_m, cell_m, border_m
-        self.columns = max(columns, len(terrains))
+        # a whole number of columns per terrain, so that each gets the same share
+        self.columns = len(terrains) * max(1, -(-columns // len(terrains)))
         self.flat = all(t.name == "flat" for t in terrains)
         rows, cols = len(self.levels), self.columns
         self.size_m = (cols * tile_m + 2 * border_m, rows * tile_m + 2 * border_m)  # x, y

@@ -22,7 +22,7 @@ import torch
 import yaml
 
 from legforge.adaptation import adapt_together, prepare
-from legforge.builders import model_factory
+from legforge.builders import model_factory, training_terrains
 from legforge.checkpoints import load_checkpoint, save_checkpoint
 from legforge.env import BatchEnv
 from legforge.errors import UserError
@@ -59,8 +59,9 @@ class Trainer:
         self.exp, self.mode, self.run_dir = exp, mode, Path(run_dir)
         t = exp.training
         self.device = resolve_device(t.device)
-        levels = 0 if exp.terrain.type == "flat" else CURRICULUM_LEVELS
-        self.factory = model_factory(exp, curriculum_levels=levels)
+        terrains = training_terrains(exp)
+        levels = 0 if all(s.type == "flat" for s in terrains) else CURRICULUM_LEVELS
+        self.factory = model_factory(exp, curriculum_levels=levels, sections=terrains)
         self.rng = np.random.default_rng(exp.seed)
         torch.manual_seed(exp.seed)
         self.env = BatchEnv(
@@ -74,6 +75,8 @@ class Trainer:
             self.learner.refresh_obs()
         if resume is not None:
             self._restore(resume)
+        elif t.init_policy is not None:
+            self._initialise(t.init_policy)
 
     # --- one iteration per mode -------------------------------------------------------
 
@@ -149,6 +152,18 @@ class Trainer:
         save_checkpoint(ckpt / f"model_{self.iteration}.pt", self.payload())
         save_checkpoint(ckpt / "last.pt", self.payload())
         return ckpt / "last.pt"
+
+    def _initialise(self, policy: str) -> None:
+        """Start from another policy's actor and critic (a fresh optimiser)."""
+        payload = load_checkpoint(policy)
+        try:
+            self.learner.load(payload, optimizer=False)
+        except RuntimeError as exc:
+            raise UserError(
+                f"training.init_policy {policy}: its networks do not fit this experiment "
+                f"(another robot, design space or hidden_dims?): {str(exc).splitlines()[0]}"
+            ) from None
+        self.learner.refresh_obs()
 
     def _restore(self, payload: dict) -> None:
         self.learner.load({k: payload[k] for k in ("actor", "critic", "optimizer")})

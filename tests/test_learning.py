@@ -253,3 +253,21 @@ def test_shipped_policy_loads_by_name():
     assert out["policy"].endswith("custom_quadruped-2d-flat.pt") and out["episodes"] == 2
     r = run_cli("evaluate", "--policy", "custom_quadruped-2d-flt")
     assert r.returncode == 2 and "shipped: custom_quadruped-2d-flat" in r.stderr
+
+
+def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
+    path, exp = tiny(training={"iterations": 1})
+    run_dir, _ = open_run(exp, "specialised", path, tmp_path / "flat", None)
+    first = load_checkpoint(train(exp, "specialised", run_dir))
+
+    mixed = {"terrains": [{"type": "flat"}, {"type": "hills"}, {"type": "steps"}]}
+    _, exp = tiny(training={**mixed, "init_policy": str(run_dir)})
+    trainer = Trainer(exp, "specialised", tmp_path / "mixed")
+    assert [t.name for t in trainer.factory.ground.terrains] == ["flat", "hills", "steps"]
+    assert trainer.factory.ground.columns % 3 == 0 and trainer.env.curriculum
+    for key, value in first["actor"].items():  # the weights it starts from
+        assert torch.equal(trainer.learner.alg.actor.state_dict()[key], value)
+
+    _, other = tiny(training={"hidden_dims": [16], "init_policy": str(run_dir)})
+    with pytest.raises(UserError, match="init_policy"):
+        Trainer(other, "specialised", tmp_path / "other")
