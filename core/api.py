@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import abc
 import inspect
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any, ClassVar, Literal
 
 import numpy as np
@@ -201,11 +201,31 @@ class Optimizer(Plugin):
 
 
 class Executor(Plugin):
-    """Where a batch of independent design evaluations runs."""
+    """Where a batch of independent design evaluations runs.
+
+    ``start(setup)`` prepares the workers: each calls ``setup(threads)`` once (``threads``:
+    the CPU threads it may use, 0 for the library defaults) and keeps the task function it
+    returns, with whatever it loaded, between tasks. ``map(items)`` runs
+    ``[task(item) for item in items]`` and returns the results in order; ``on_result(i,
+    result)`` is called in the calling process as each one arrives, so that a caller can
+    record it before the rest are done. A ``UserError`` raised by a task reaches the
+    caller as it is.
+    """
+
+    @property
+    def workers(self) -> int:
+        """How many tasks run at once (a caller splits its work into this many tasks)."""
+        return 1
 
     @abc.abstractmethod
-    def map(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> list[Any]:
-        """``[fn(item) for item in items]``, in order, wherever the executor runs them."""
+    def start(self, setup: Callable[[int], Callable[[Any], Any]]) -> None:
+        """Start the workers; each builds its task function with ``setup(threads)``."""
+
+    @abc.abstractmethod
+    def map(
+        self, items: Sequence[Any], on_result: Callable[[int, Any], None] | None = None
+    ) -> list[Any]:
+        """``[task(item) for item in items]``, in order, wherever the executor runs them."""
 
     def close(self) -> None:
         """Release workers; the default holds none."""

@@ -11,13 +11,17 @@ depend on which candidates share its batch.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import numpy as np
 import torch
 
 from legforge.adaptation import Timing, adapt_together, make_learners
+from legforge.builders import model_factory
+from legforge.config import experiment_model
 from legforge.env import BatchEnv
 from legforge.learning import resolve_device
+from legforge.registry import get_registry
 
 WORST_COST = 1e12  # handed to the optimiser for a candidate whose simulations diverged
 
@@ -33,10 +37,12 @@ class GenerationEvaluator:
         weights: dict,
         device: str | None = None,
         max_batch_sims: int = 12_000,
+        nthread: int = 0,
     ):
         self.factory, self.objectives, self.exp, self.weights = factory, objectives, exp, weights
         self.device = device or resolve_device(exp.training.device)
         self.max_batch_sims = max_batch_sims
+        self.nthread = nthread
 
     def evaluate(self, designs: list[np.ndarray], seed: int, progress=None) -> list[dict]:
         """Cost and metrics of each design, as few simulation batches as memory allows.
@@ -65,6 +71,7 @@ class GenerationEvaluator:
             seed=seed,
             groups=count,
             designs=np.repeat(np.stack(designs), n, axis=0),
+            nthread=self.nthread,
         )
         learners = make_learners(env, count, self.weights, self.exp.training, a, self.device)
         stats = adapt_together(env, learners, a.updates, seed, timing)
@@ -131,3 +138,45 @@ class GenerationEvaluator:
                     record.setdefault(key, []).append(np.array(value, dtype=np.float32))
                 record.setdefault("fell", []).append(extras["fell"].copy())
         return {k: np.stack(v) for k, v in record.items()}
+
+
+@dataclass
+class EvaluatorSetup:
+    """What a worker needs to score candidates, sent to it once: plain data only.
+
+    Called in the worker with its CPU thread budget, it builds the evaluator (its model
+    factory compiles and keeps each design's models) and returns the task function.
+    """
+
+    experiment: dict
+    weights: dict
+    objectives: list[dict]  # objective sections; the first is the cost
+
+    def __call__(self, threads: int = 0) -> EvaluateTask:
+        if threads:
+            torch.set_num_threads(threads)
+        exp = experiment_model().model_validate(self.experiment)
+        registry = get_registry()
+        objectives = {o["type"]: registry.build("objectives", o) for o in self.objectives}
+        evaluator = GenerationEvaluator(
+            model_factory(exp), objectives, exp, self.weights, nthread=threads
+        )
+        return EvaluateTask(evaluator)
+
+
+class EvaluateTask:
+    """``(designs, seed)`` to the candidates' results, in a worker."""
+
+    def __init__(self, evaluator: GenerationEvaluator):
+        self.evaluator = evaluator
+
+    def __call__(self, item: tuple[list, int]) -> list[dict]:
+        designs, seed = item
+        return self.evaluator.evaluate([np.asarray(d, dtype=float) for d in designs], seed=seed)
+
+
+def split(items: list, parts: int) -> list[list[int]]:
+    """Positions of ``items`` in ``parts`` contiguous runs of near-equal length."""
+    parts = max(1, min(parts, len(items)))
+    bounds = np.linspace(0, len(items), parts + 1).round().astype(int)
+    return [list(range(a, b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]

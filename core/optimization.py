@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from legforge.builders import design_dims, model_factory
+from legforge.builders import design_dims
 from legforge.errors import UserError
-from legforge.generation import GenerationEvaluator
+from legforge.generation import EvaluatorSetup, split
 from legforge.policy import load_policy
 from legforge.registry import get_registry
 from legforge.runfolder import RunFolder
@@ -59,7 +59,8 @@ def make_optimizer(exp, registry=None):
     )
 
 
-def _evaluator(exp, policy_name: str | None, objectives: dict | None = None):
+def _setup(exp, policy_name: str | None, objectives: list[dict] | None = None):
+    """What each worker builds its evaluator from, and the policy it scores with."""
     name = policy_name or exp.policy
     if not name:
         raise UserError(
@@ -74,11 +75,35 @@ def _evaluator(exp, policy_name: str | None, objectives: dict | None = None):
             f"({', '.join(trained)}); this experiment is {exp.robot.type} over "
             f"({', '.join(exp.design_names)})."
         )
-    registry = get_registry()
     if objectives is None:
-        objectives = {exp.objective.type: registry.create("objectives", exp.objective)}
-    factory = model_factory(exp)
-    return GenerationEvaluator(factory, objectives, exp, policy.weights), policy
+        objectives = [exp.objective.model_dump(mode="json")]
+    return EvaluatorSetup(exp.model_dump(mode="json"), policy.weights, objectives), policy
+
+
+def _evaluator(exp, policy_name: str | None):
+    """An evaluator in this process (benchmarks)."""
+    setup, policy = _setup(exp, policy_name)
+    return setup().evaluator, policy
+
+
+def run_tasks(executor, designs: list, seed: int, record=None) -> list[dict]:
+    """Score ``designs`` on the executor's workers, one task per worker; ``record(i, result)``
+    is called as each candidate's result arrives."""
+    parts = split(designs, executor.workers)
+
+    def arrived(t, results):
+        for i, result in zip(parts[t], results, strict=True):
+            if record is not None:
+                record(i, result)
+
+    done = executor.map([([list(map(float, designs[i])) for i in p], seed) for p in parts], arrived)
+    return [r for results in done for r in results]
+
+
+def _start(exp, setup):
+    executor = get_registry().create("executors", exp.executor)
+    executor.start(setup)
+    return executor
 
 
 def optimize(
@@ -92,9 +117,21 @@ def optimize(
         folder.check_config(config)
     else:  # a new run, or one killed before it recorded its config
         folder.create(config)
-    evaluator, pol = _evaluator(exp, policy)
+    setup, pol = _setup(exp, policy)
     optimizer = make_optimizer(exp)
-    executor = get_registry().create("executors", exp.executor)
+    executor = _start(exp, setup)
+    try:
+        return _loop(exp, folder, optimizer, executor, pol, progress)
+    except UserError as exc:
+        raise UserError(
+            f"{exc} Every evaluation recorded so far is in {folder.evaluations}; continue "
+            f"with --resume {folder.path}."
+        ) from None
+    finally:
+        executor.close()
+
+
+def _loop(exp, folder, optimizer, executor, pol, progress) -> dict:
     recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}
     start = time.perf_counter()
     generations = exp.optimizer.generations
@@ -118,26 +155,20 @@ def optimize(
         if not todo and first_new == g:
             first_new = g + 1  # replayed from the run folder
         if todo:
+            # one simulation batch per worker (a candidate's cost does not depend on its
+            # batch); each result is recorded as it arrives
 
-            def tick(done, total, g=g, first_new=first_new):
+            def record(k, res, g=g, first_new=first_new, todo=todo):
+                i = todo[k]
+                entry = {"generation": g, "index": i, "seed": exp.seed, "names": exp.design_names}
+                recorded[(g, i)] = {**entry, **res}
+                folder.append_evaluation(recorded[(g, i)])
                 if progress:
+                    done = sum((g, j) in recorded for j in todo)
                     elapsed = time.perf_counter() - start
-                    progress(Progress(g, generations, history, elapsed, done, total, first_new))
+                    progress(Progress(g, generations, history, elapsed, done, len(todo), first_new))
 
-            chunk = [designs[i] for i in todo]
-            # one task: the whole generation in one simulation batch (executors with workers
-            # split it; a candidate's cost does not depend on its batch)
-            results = executor.map(_Evaluate(evaluator, exp.seed, tick), [chunk])[0]
-            for i, res in zip(todo, results, strict=True):
-                record = {
-                    "generation": g,
-                    "index": i,
-                    "seed": exp.seed,
-                    "names": exp.design_names,
-                    **res,
-                }
-                folder.append_evaluation(record)
-                recorded[(g, i)] = record
+            run_tasks(executor, [designs[i] for i in todo], exp.seed, record)
         generation = [recorded[(g, i)] for i in range(len(designs))]
         optimizer.tell(designs, [r["cost"] for r in generation])
         folder.save_optimizer(g, optimizer)
@@ -154,27 +185,16 @@ def optimize(
                     first_new,
                 )
             )
-    executor.close()
-    summary = _summary(exp, folder, evaluator, history, pol)
+    summary = _summary(exp, folder, executor, history, pol)
     folder.write_json("summary.json", summary)
     return summary
 
 
-class _Evaluate:
-    """A generation's candidates to their results (the task an executor runs)."""
-
-    def __init__(self, evaluator, seed: int, progress=None):
-        self.evaluator, self.seed, self.progress = evaluator, seed, progress
-
-    def __call__(self, designs):
-        return self.evaluator.evaluate(designs, seed=self.seed, progress=self.progress)
-
-
-def _summary(exp, folder, evaluator, history, policy) -> dict:
+def _summary(exp, folder, executor, history, policy) -> dict:
     nominal = folder.read_json("nominal.json")
     nominal_design = [d.nominal for d in exp.robot.design]
     if nominal is None or nominal["design"] != nominal_design:
-        nominal = evaluator.evaluate([np.array(nominal_design)], seed=exp.seed)[0]
+        nominal = run_tasks(executor, [np.array(nominal_design)], exp.seed)[0]
         folder.write_json("nominal.json", nominal)
     best = min(history, key=lambda r: r["cost"])
     improvement = (
@@ -212,14 +232,26 @@ def costmap(
     """Score every design of a grid for several objectives at once (one set of rollouts)."""
     registry = get_registry()
     names = objectives or ["C_v", "C_tau", "C_p", "mcot", "torque", "power"]
-    objs = {n: registry.get("objectives", n).cls() for n in names}
-    evaluator, _ = _evaluator(exp, policy, objectives=objs)
-    dims = evaluator.factory.dims
+    for n in names:
+        registry.get("objectives", n)  # an unknown name fails here, before any work
+    setup, _ = _setup(exp, policy, objectives=[{"type": n} for n in names])
+    dims = design_dims(exp, registry)
     if len(dims) != 2:
         raise UserError("costmap needs a 2-D design space.")
     axes = [np.linspace(d.low, d.high, n) for d, n in zip(dims, grid, strict=True)]
     designs = [np.array([x, y]) for y in axes[1] for x in axes[0]]
-    results = evaluator.evaluate(designs, seed=exp.seed, progress=progress)
+    done = []
+
+    def arrived(i, result):
+        done.append(i)
+        if progress:
+            progress(len(done), len(designs))
+
+    executor = _start(exp, setup)
+    try:
+        results = run_tasks(executor, designs, exp.seed, arrived)
+    finally:
+        executor.close()
     folder = RunFolder(run_dir)
     folder.path.mkdir(parents=True, exist_ok=True)
     data = {

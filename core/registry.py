@@ -120,6 +120,12 @@ class Registry:
         """Instantiate the plugin a validated section names by its ``type``."""
         return self.get(kind, section.type).cls(section, **kwargs)
 
+    def build(self, kind: str, data: dict, **kwargs) -> api.Plugin:
+        """Instantiate from plain data ``{"type": name, **options}`` (a worker's copy)."""
+        info = self.get(kind, data["type"])
+        options = {k: v for k, v in data.items() if k != "type"}
+        return info.cls(info.cls.Config.model_validate(options), **kwargs)
+
 
 def did_you_mean(name: str, options) -> str:
     import difflib

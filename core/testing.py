@@ -8,7 +8,9 @@ legforge's own suite runs the same checks over every registered plugin.
 
 from __future__ import annotations
 
+import functools
 import inspect
+import operator
 import re
 
 import numpy as np
@@ -18,8 +20,14 @@ from legforge import api
 NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]*$")
 
 
-def _double(x):
-    return 2 * x
+class _Scaler:
+    """A picklable setup whose task multiplies by a factor chosen at setup (held by workers)."""
+
+    def __init__(self, factor: int):
+        self.factor = factor
+
+    def __call__(self, threads: int):
+        return functools.partial(operator.mul, self.factor)
 
 
 def _kind_of(cls) -> str:
@@ -180,11 +188,20 @@ def _check_optimizer(cls, config, robot):
 
 def _check_executor(cls, config, robot):
     executor = cls(config)
+    arrived = {}
     try:
-        out = executor.map(_double, [1, 2, 3])
+        executor.start(_Scaler(2))
+        out = executor.map([1, 2, 3, 4, 5], lambda i, r: arrived.setdefault(i, r))
     finally:
         executor.close()
-    return [] if list(out) == [2, 4, 6] else [f"map(double, [1, 2, 3]) gave {out}"]
+    problems = []
+    if list(out) != [2, 4, 6, 8, 10]:
+        problems.append(f"map([1, 2, 3, 4, 5]) after start(x -> 2x) gave {out}")
+    if arrived != {i: 2 * (i + 1) for i in range(5)}:
+        problems.append(f"on_result saw {arrived}, not each (index, result) once")
+    if not (isinstance(executor.workers, int) and executor.workers >= 1):
+        problems.append(f"workers is {executor.workers!r}, not a positive int")
+    return problems
 
 
 CHECKS = {
