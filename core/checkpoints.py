@@ -20,9 +20,13 @@ SHIPPED_DIR = Path(__file__).parent / "policies"
 
 
 def atomic_write_bytes(path: Path, write) -> None:
+    """Write through a temporary file renamed into place: the old file survives any failure."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise _unwritable(path, exc) from None
     try:
         with os.fdopen(fd, "wb") as f:
             write(f)
@@ -30,10 +34,20 @@ def atomic_write_bytes(path: Path, write) -> None:
             os.fsync(f.fileno())
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise _unwritable(path, exc) from None
         raise
+
+
+def _unwritable(path: Path, exc: OSError) -> UserError:
+    kept = " (its previous version is intact)" if path.exists() else ""
+    return UserError(
+        f"cannot write {path}{kept}: {exc.strerror or exc}. Free space or fix the folder's "
+        "permissions."
+    )
 
 
 def _umask() -> int:

@@ -180,22 +180,20 @@ def _describe(exc: BaseException) -> tuple[str, str, str]:
 
 def _process_worker(conn, setup, threads: int) -> None:
     try:
-        task = setup(threads)
-    except BaseException as exc:  # noqa: BLE001 - reported to the parent, which stops
-        conn.send(("setup_error", _describe(exc)))
+        try:
+            task = setup(threads)
+        except BaseException as exc:  # noqa: BLE001 - reported to the parent, which stops
+            conn.send(("setup_error", _describe(exc)))
+            return
+        conn.send(("ready", os.getpid()))
+        while (item := conn.recv()) is not None:
+            try:
+                answer = ("ok", task(item))
+            except Exception as exc:  # noqa: BLE001 - reported to the parent, which stops
+                answer = ("error", _describe(exc))
+            conn.send(answer)
+    except (EOFError, OSError):  # the parent is gone (killed): nobody to answer
         return
-    conn.send(("ready", os.getpid()))
-    while True:
-        try:
-            item = conn.recv()
-        except EOFError:  # the parent is gone
-            return
-        if item is None:
-            return
-        try:
-            conn.send(("ok", task(item)))
-        except Exception as exc:  # noqa: BLE001 - reported to the parent, which stops
-            conn.send(("error", _describe(exc)))
 
 
 @dataclass

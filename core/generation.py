@@ -23,7 +23,7 @@ from legforge.env import BatchEnv
 from legforge.learning import resolve_device
 from legforge.registry import get_registry
 
-WORST_COST = 1e12  # handed to the optimiser for a candidate whose simulations diverged
+WORST_COST = 1e12  # handed to the optimiser when a candidate cannot be scored (see reason)
 
 
 class GenerationEvaluator:
@@ -84,12 +84,13 @@ class GenerationEvaluator:
             part["total_mass_kg"] = signals["total_mass_kg"][0, c * n : (c + 1) * n]
             diverged = int(part.pop("diverged").sum())
             costs = {name: float(np.mean(obj(part))) for name, obj in self.objectives.items()}
-            cost = next(iter(costs.values()))
-            reason = None
-            if not np.isfinite(cost):
+            cost, reason = next(iter(costs.values())), None
+            if diverged:  # the rollout it was scored on is not the design's: never trust it
+                cost = WORST_COST
+                reason = f"{diverged} simulation steps diverged while scoring (reset)"
+            elif not np.isfinite(cost):
                 cost, reason = WORST_COST, "the objective was not finite"
-            elif diverged:
-                reason = f"{diverged} simulation steps diverged and were reset"
+            costs = {k: v if np.isfinite(v) else None for k, v in costs.items()}
             results.append(
                 {
                     "design": design.tolist(),

@@ -191,7 +191,7 @@ def _loop(exp, folder, optimizer, executor, pol, progress) -> dict:
 
 
 def _summary(exp, folder, executor, history, policy) -> dict:
-    nominal = folder.read_json("nominal.json")
+    nominal = folder.read_json("nominal.json", derived=True)
     nominal_design = [d.nominal for d in exp.robot.design]
     if nominal is None or nominal["design"] != nominal_design:
         nominal = run_tasks(executor, [np.array(nominal_design)], exp.seed)[0]
@@ -258,12 +258,14 @@ def costmap(
         "names": [d.name for d in dims],
         "axes": [a.tolist() for a in axes],
         "objectives": names,
-        "costs": {
-            n: np.array([r["costs"][n] for r in results])
-            .reshape(len(axes[1]), len(axes[0]))
-            .tolist()
+        "costs": {  # null where a design could not be scored (its reason says why)
+            n: [
+                [None if r["reason"] else r["costs"][n] for r in results[k : k + len(axes[0])]]
+                for k in range(0, len(results), len(axes[0]))
+            ]
             for n in names
         },
+        "reasons": {str(r["design"]): r["reason"] for r in results if r["reason"]},
         "nominal": [d.nominal for d in dims],
     }
     folder.write_json("costmap.json", data)

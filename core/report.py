@@ -8,6 +8,7 @@ import numpy as np
 
 from legforge.checkpoints import atomic_write_bytes
 from legforge.errors import UserError
+from legforge.generation import WORST_COST
 from legforge.runfolder import RunFolder
 
 
@@ -47,7 +48,8 @@ def plot_costmap(
 ) -> Path:
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4.5), constrained_layout=True)
-    (x, y), values = costmap["axes"], np.array(costmap["costs"][name])
+    (x, y) = costmap["axes"]
+    values = np.array(costmap["costs"][name], dtype=float)  # null (not scored) -> NaN, blank
     im = ax.imshow(
         values, origin="lower", aspect="auto", cmap="viridis", extent=[x[0], x[-1], y[0], y[-1]]
     )
@@ -55,7 +57,7 @@ def plot_costmap(
     if evaluations:
         pts = np.array([r["design"] for r in evaluations])
         ax.scatter(pts[:, 0], pts[:, 1], s=10, c="w", edgecolors="k", lw=0.3, label="evaluated")
-    iy, ix = np.unravel_index(np.argmin(values), values.shape)
+    iy, ix = np.unravel_index(np.nanargmin(values), values.shape)
     star = best if best is not None else (x[ix], y[iy])
     ax.plot(*star, "r*", ms=16, label="best")
     nominal = nominal if nominal is not None else costmap.get("nominal")
@@ -95,6 +97,8 @@ def report(run_dir: Path, costmap_dir: Path | None = None) -> dict:
     evaluations = folder.read_evaluations()
     if not evaluations and costmap is None:
         raise UserError(f"{folder.path}: neither evaluations.jsonl nor costmap.json holds results.")
+    # a candidate that could not be scored carries the worst cost: plotted by its reason only
+    evaluations = [r for r in evaluations if r["cost"] < WORST_COST] or evaluations
     if evaluations and summary is not None:
         names = summary["names"]
         label = summary["objective"]

@@ -43,7 +43,16 @@ class RunFolder:
         path = self.path / "config.yaml"
         if not path.exists():
             raise UserError(f"--resume {self.path}: no config.yaml there; not a legforge run.")
-        saved = yaml.safe_load(path.read_text())
+        try:
+            saved = yaml.safe_load(path.read_text())
+        except (yaml.YAMLError, UnicodeDecodeError):
+            saved = None
+        if not isinstance(saved, dict):
+            raise UserError(
+                f"--resume {self.path}: {path.name} is damaged, so the run cannot be checked "
+                f"against the experiment. Restore it (it is the experiment the run was started "
+                "with, as `legforge validate` resolves it) or start a new run."
+            )
         if saved != config:
             keys = sorted(k for k in set(saved) | set(config) if saved.get(k) != config.get(k))
             raise UserError(
@@ -58,9 +67,20 @@ class RunFolder:
     def write_json(self, name: str, data) -> None:
         self.write_text(name, json.dumps(data, indent=2) + "\n")
 
-    def read_json(self, name: str):
+    def read_json(self, name: str, derived: bool = False):
+        """The file's data, or None when absent (or damaged, for a ``derived`` file that the
+        caller recomputes)."""
         path = self.path / name
-        return json.loads(path.read_text()) if path.exists() else None
+        if not path.exists():
+            return None
+        try:
+            return json.loads(path.read_text())
+        except (json.JSONDecodeError, UnicodeDecodeError):
+            if derived:
+                return None
+            raise UserError(
+                f"{path}: not valid JSON (damaged?). Remove it to have it made again."
+            ) from None
 
     def append_evaluation(self, record: dict) -> None:
         try:
@@ -71,7 +91,8 @@ class RunFolder:
         except OSError as exc:
             raise UserError(
                 f"cannot append to {self.evaluations}: {exc.strerror}. The evaluations already "
-                f"written are intact; free space or fix permissions, then --resume {self.path}."
+                "written are intact (a cut last line is dropped on resume); free space or fix "
+                "permissions."
             ) from None
 
     def read_evaluations(self) -> list[dict]:

@@ -11,7 +11,9 @@ from __future__ import annotations
 import functools
 import inspect
 import operator
+import os
 import re
+import signal
 
 import numpy as np
 
@@ -212,3 +214,30 @@ CHECKS = {
     "optimizers": _check_optimizer,
     "executors": _check_executor,
 }
+
+
+class KillWorker:
+    """Fault injection for executors: a setup whose worker SIGKILLs itself.
+
+    Wraps another setup. The first ``times`` tasks (counted across all workers by files
+    claimed in ``marks``) run to the end and then kill their worker before it can answer,
+    so the work is lost and the executor must replace the worker and run the task again.
+    """
+
+    def __init__(self, inner, marks: str | os.PathLike, times: int = 1):
+        self.inner, self.marks, self.times = inner, str(marks), times
+
+    def __call__(self, threads: int):
+        task = self.inner(threads)
+
+        def run(item):
+            result = task(item)
+            for k in range(self.times):
+                try:
+                    os.close(os.open(os.path.join(self.marks, f"kill-{k}"), os.O_CREAT | os.O_EXCL))
+                except FileExistsError:
+                    continue
+                os.kill(os.getpid(), signal.SIGKILL)
+            return result
+
+        return run
