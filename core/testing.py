@@ -219,24 +219,31 @@ CHECKS = {
 class KillWorker:
     """Fault injection for executors: a setup whose worker SIGKILLs itself.
 
-    Wraps another setup. The first ``times`` tasks (counted across all workers by files
-    claimed in ``marks``) run to the end and then kill their worker before it can answer,
-    so the work is lost and the executor must replace the worker and run the task again.
+    Wraps another setup. Tasks are numbered in the order they start, across all workers
+    (by files claimed in the folder ``marks``); tasks ``first`` to ``first + times - 1``
+    run to the end and then kill their worker before it can answer, so their work is lost
+    and the executor must replace the worker and run the task again (as a new number).
     """
 
-    def __init__(self, inner, marks: str | os.PathLike, times: int = 1):
-        self.inner, self.marks, self.times = inner, str(marks), times
+    def __init__(self, inner, marks: str | os.PathLike, times: int = 1, first: int = 0):
+        self.inner, self.marks, self.times, self.first = inner, str(marks), times, first
+
+    def _claim(self) -> int:
+        j = 0
+        while True:
+            try:
+                os.close(os.open(os.path.join(self.marks, f"task-{j}"), os.O_CREAT | os.O_EXCL))
+                return j
+            except FileExistsError:
+                j += 1
 
     def __call__(self, threads: int):
         task = self.inner(threads)
 
         def run(item):
+            j = self._claim()
             result = task(item)
-            for k in range(self.times):
-                try:
-                    os.close(os.open(os.path.join(self.marks, f"kill-{k}"), os.O_CREAT | os.O_EXCL))
-                except FileExistsError:
-                    continue
+            if self.first <= j < self.first + self.times:
                 os.kill(os.getpid(), signal.SIGKILL)
             return result
 
