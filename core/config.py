@@ -146,13 +146,14 @@ class ExperimentBase(Section):
         robot = data.get("robot") if isinstance(data, dict) else None
         if not isinstance(robot, dict) or not isinstance(robot.get("design"), list):
             return data
-        info = cls.registry.kinds["robots"].get(robot.get("type"))
+        kind = robot.get("type")
+        info = cls.registry.kinds["robots"].get(kind) if isinstance(kind, str) else None
         if info is None:
             return data
         design = []
         for entry in robot["design"]:
-            if isinstance(entry, dict):
-                default = info.cls.design_defaults.get(entry.get("type"))
+            if isinstance(entry, dict) and isinstance(entry.get("type"), str):
+                default = info.cls.design_defaults.get(entry["type"])
                 if default is not None:
                     entry = {**default.model_dump(), **entry}
             design.append(entry)

@@ -6,7 +6,10 @@ import json
 import os
 import random
 import shutil
+import signal
 import subprocess
+import sys
+import time
 
 import numpy as np
 import pytest
@@ -21,7 +24,7 @@ from legforge.optimization import optimize
 from legforge.testing import KillWorker
 
 from .conftest import run_cli
-from .test_optimization import TRAIN, _kill_and_resume
+from .test_optimization import TRAIN
 
 EXECUTORS = {
     "process": {"type": "process", "workers": 2},
@@ -166,6 +169,21 @@ def test_a_diverging_simulation_gives_the_worst_cost_with_its_reason(
 
 
 # --- the main process killed, damaged files ---------------------------------------------
+
+
+def _kill_and_resume(path, out, delay):
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "legforge.cli", "optimize", str(path), "--out", str(out)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.time() + 120
+    while not (out / "config.yaml").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    return run_cli("optimize", path, "--resume", out)
 
 
 @pytest.mark.parametrize("seed", [5, 17, 29])

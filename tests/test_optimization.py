@@ -1,9 +1,4 @@
 import json
-import random
-import signal
-import subprocess
-import sys
-import time
 
 import numpy as np
 import pytest
@@ -198,41 +193,6 @@ def test_optimize_records_every_evaluation_and_summarises(experiment, tmp_path):
     assert "best design" in r.stdout and "improvement" in r.stdout
     assert len(list((out / "optimizer").glob("generation_*.pkl"))) == 3
     assert (out / "cost_vs_generation.png").exists() and (out / "designs.png").exists()
-
-
-def _kill_and_resume(path, out, delay):
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "legforge.cli", "optimize", str(path), "--out", str(out)],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    deadline = time.time() + 120
-    while not (out / "config.yaml").exists() and time.time() < deadline:
-        time.sleep(0.05)
-    time.sleep(delay)
-    proc.send_signal(signal.SIGKILL)
-    proc.wait()
-    return run_cli("optimize", path, "--resume", out)
-
-
-def test_sigkill_then_resume_ends_with_exactly_the_planned_evaluations(experiment, tmp_path):
-    path = experiment()
-    reference = tmp_path / "reference"
-    assert run_cli("optimize", path, "--out", reference).returncode == 0
-    ref = {
-        (x["generation"], x["index"]): x["cost"]
-        for x in map(json.loads, (reference / "evaluations.jsonl").read_text().splitlines())
-    }
-    rng = random.Random(11)
-    for attempt in range(2):
-        out = tmp_path / f"killed-{attempt}"
-        r = _kill_and_resume(path, out, delay=rng.uniform(0.5, 6.0))
-        assert r.returncode == 0, r.stderr
-        lines = [json.loads(x) for x in (out / "evaluations.jsonl").read_text().splitlines()]
-        keys = [(x["generation"], x["index"]) for x in lines]
-        assert len(keys) == len(set(keys)) == 9
-        # same seed, same protocol: the resumed run gives the uninterrupted run's costs
-        assert {k: x["cost"] for k, x in zip(keys, lines, strict=True)} == ref
 
 
 def test_truncated_last_line_is_dropped_and_re_evaluated(experiment, tmp_path):
