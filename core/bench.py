@@ -1,4 +1,4 @@
-"""Benchmarks a user can rerun: ``legforge bench env``.
+"""Benchmarks a user can rerun: ``legforge bench env | train | optimize | executors``.
 
 Environment steps per second of ``BatchEnv`` with random actions, against the raw
 physics rate of the same batch and models: the same states, replaying the torques
@@ -8,6 +8,7 @@ Medians of several repeats; ratio = env / physics.
 
 from __future__ import annotations
 
+import os
 import statistics
 import time
 from pathlib import Path
@@ -231,4 +232,79 @@ def bench_optimize(
         },
         "above_floor": per_candidate / floor,
         "full_run_h": (generations * population + 1) * per_candidate / 3600,
+    }
+
+
+def bench_executors(
+    exp,
+    policy: str | None,
+    population: int = 8,
+    repeats: int = 3,
+    workers: tuple[int, ...] = (1, 2),
+    kinds: tuple[str, ...] = ("process", "ray"),
+    progress=None,
+) -> dict:
+    """One generation on each executor: wall time (median of ``repeats`` after a warm-up
+    generation that compiles the models), worker start time, and whether the costs are
+    the local executor's to the last digit.
+
+    Per-candidate overhead is measured with one worker, which has the CPU threads the
+    local executor has: (its generation time - local's) / population.
+    """
+    from legforge.optimization import _setup, make_optimizer, run_tasks
+
+    registry = get_registry()
+    setup, pol = _setup(exp, policy)
+    optimizer = exp.optimizer.model_copy(update={"population": population})
+    designs = make_optimizer(exp.model_copy(update={"optimizer": optimizer})).ask()
+    plans = [("local", 1)] + [(kind, n) for kind in kinds for n in workers]
+    rows = []
+    for kind, n in plans:
+        section = {"type": kind, **({"workers": n} if kind != "local" else {})}
+        executor = registry.build("executors", section)
+        t0 = time.perf_counter()
+        executor.start(setup)
+        start_s = time.perf_counter() - t0
+        try:
+            run_tasks(executor, designs, exp.seed)  # warm-up: compiles each worker's models
+            times, results = [], []
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                results = run_tasks(executor, designs, exp.seed)
+                times.append(time.perf_counter() - t0)
+        finally:
+            executor.close()
+        row = {
+            "executor": kind,
+            "workers": n,
+            "start_s": start_s,
+            "generation_s": statistics.median(times),
+            "generation_runs_s": times,
+            "costs": [r["cost"] for r in results],
+        }
+        rows.append(row)
+        if progress:
+            progress(row)
+    local = rows[0]
+    per_candidate = local["generation_s"] / population
+    for row in rows:
+        row["same_costs_as_local"] = row["costs"] == local["costs"]
+        row["speedup_vs_local"] = local["generation_s"] / row["generation_s"]
+        if row["workers"] == 1 and row["executor"] != "local":
+            overhead = (row["generation_s"] - local["generation_s"]) / population
+            row["overhead_per_candidate_s"] = overhead
+            row["overhead_share"] = overhead / per_candidate
+    return {
+        "policy": pol.path,
+        "population": population,
+        "repeats": repeats,
+        "cpus": os.cpu_count(),
+        "per_candidate_s_local": per_candidate,
+        "protocol": {
+            "updates": exp.adaptation.updates,
+            "steps_per_env": exp.adaptation.steps_per_env,
+            "num_envs": exp.adaptation.num_envs,
+            "scoring_steps": exp.evaluation.steps,
+        },
+        "rows": rows,
     }

@@ -137,3 +137,59 @@ def bench_optimize_cmd(
         f"{r['generations']} x {r['population']} candidates: {r['full_run_h']:.2f} h here",
         highlight=False,
     )
+
+
+@bench_app.command("executors")
+def bench_executors_cmd(
+    file: Path = typer.Argument(..., help="Experiment file (its protocol is measured)."),
+    policy: str = typer.Option(None, help="Meta-policy (default: the file's policy:)."),
+    population: int = typer.Option(8, help="Candidates in the measured generation."),
+    repeats: int = typer.Option(3, help="Timed generations per executor (median)."),
+    workers: str = typer.Option("1,2", help="Worker counts."),
+    executors: str = typer.Option("process,ray", help="Executors besides local."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """A generation on local, process and ray executors: time, overhead, same costs."""
+    from legforge.bench import bench_executors
+
+    exp = experiment_file(file)
+
+    def show(row):
+        if not as_json:
+            console.print(
+                f"{row['executor']:8s} {row['workers']} worker(s): generation "
+                f"{row['generation_s']:6.2f} s (start {row['start_s']:.1f} s)",
+                highlight=False,
+            )
+
+    try:
+        r = bench_executors(
+            exp,
+            policy,
+            population,
+            repeats,
+            tuple(int(w) for w in workers.split(",")),
+            tuple(e for e in executors.split(",") if e),
+            progress=show,
+        )
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(r, indent=2))
+        return
+    console.print(
+        f"[bold]{r['population']} candidates, {r['per_candidate_s_local']:.2f} s each on local "
+        f"({r['cpus']} CPUs):[/]"
+    )
+    for row in r["rows"]:
+        extra = ""
+        if "overhead_share" in row:
+            extra = (
+                f", overhead {row['overhead_per_candidate_s'] * 1000:+.0f} ms per candidate "
+                f"({row['overhead_share']:+.1%})"
+            )
+        console.print(
+            f"  {row['executor']:8s} x{row['workers']}: {row['speedup_vs_local']:.2f}x local"
+            f"{extra}, same costs: {'yes' if row['same_costs_as_local'] else 'NO'}",
+            highlight=False,
+        )

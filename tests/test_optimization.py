@@ -243,3 +243,14 @@ def test_bench_optimize_and_train_commands(experiment):
     for mode in ("naive", "meta"):
         assert out[mode]["samples_per_s"] > 0 and out[mode]["ratio_to_env"] > 0
     assert out["adaptation"]["wall_s"] > 0
+
+
+def test_bench_executors_command(experiment):
+    r = run_cli(
+        "bench", "executors", experiment(), "--population", "2", "--repeats", "1",
+        "--workers", "2", "--executors", "process", "--json",
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    rows = json.loads(r.stdout)["rows"]
+    assert [(x["executor"], x["workers"]) for x in rows] == [("local", 1), ("process", 2)]
+    assert all(x["same_costs_as_local"] and x["generation_s"] > 0 for x in rows)
