@@ -248,8 +248,10 @@ def bench_executors(
     generation that compiles the models), worker start time, and whether the costs are
     the local executor's to the last digit.
 
-    Per-candidate overhead is measured with one worker, which has the CPU threads the
-    local executor has: (its generation time - local's) / population.
+    Overhead is measured with one worker (which has the CPU threads the local executor
+    has): the generation's wall time less the time the worker spent evaluating (each
+    result's ``wall_s``), per candidate, and as a share of the evaluation time; machine
+    noise between generations does not enter it.
     """
     from legforge.optimization import _setup, make_optimizer, run_tasks
 
@@ -267,11 +269,12 @@ def bench_executors(
         start_s = time.perf_counter() - t0
         try:
             run_tasks(executor, designs, exp.seed)  # warm-up: compiles each worker's models
-            times, results = [], []
+            times, busy, results = [], [], []
             for _ in range(repeats):
                 t0 = time.perf_counter()
                 results = run_tasks(executor, designs, exp.seed)
                 times.append(time.perf_counter() - t0)
+                busy.append(sum(r["wall_s"] for r in results))  # time spent evaluating
         finally:
             executor.close()
         row = {
@@ -282,6 +285,11 @@ def bench_executors(
             "generation_runs_s": times,
             "costs": [r["cost"] for r in results],
         }
+        if n == 1:  # everything but the evaluation itself: dispatch, transfer, bookkeeping
+            spare = [t - b for t, b in zip(times, busy, strict=True)]
+            overhead = statistics.median(spare) / population
+            row["overhead_per_candidate_s"] = overhead
+            row["overhead_share"] = overhead * population / statistics.median(busy)
         rows.append(row)
         if progress:
             progress(row)
@@ -290,10 +298,6 @@ def bench_executors(
     for row in rows:
         row["same_costs_as_local"] = row["costs"] == local["costs"]
         row["speedup_vs_local"] = local["generation_s"] / row["generation_s"]
-        if row["workers"] == 1 and row["executor"] != "local":
-            overhead = (row["generation_s"] - local["generation_s"]) / population
-            row["overhead_per_candidate_s"] = overhead
-            row["overhead_share"] = overhead / per_candidate
     return {
         "policy": pol.path,
         "population": population,
