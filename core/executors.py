@@ -117,20 +117,19 @@ class PoolExecutor(Executor):
             w, outcome = self._next(running)
             i = running.pop(w, None)
             if isinstance(outcome, Died):
+                if i is not None:
+                    attempts[i] += 1
+                    if attempts[i] > self.config.retries:
+                        self.close()
+                        raise UserError(
+                            f"executor {self.name}: task {i} lost its worker {attempts[i]} "
+                            f"times (last: {outcome.why}); executor.retries is "
+                            f"{self.config.retries}. The run stopped; what it recorded is kept."
+                        )
+                    queue.appendleft(i)
                 self._discard(self.handles[w])
                 self.handles[w] = self._spawn(1)[0]
                 self.replaced += 1
-                if i is None:
-                    continue
-                attempts[i] += 1
-                if attempts[i] > self.config.retries:
-                    self.close()
-                    raise UserError(
-                        f"executor {self.name}: task {i} lost its worker {attempts[i]} times "
-                        f"(last: {outcome.why}); executor.retries is {self.config.retries}. "
-                        "The run stopped; what it recorded is kept."
-                    )
-                queue.appendleft(i)
                 continue
             kind, payload = outcome
             if kind != "ok":

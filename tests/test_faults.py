@@ -33,6 +33,28 @@ EXECUTORS = {
 
 
 @pytest.fixture(scope="module")
+def ray_instance():
+    """One local Ray instance for the module's ray tests (the executor reuses a running
+    instance and leaves it running)."""
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False)
+    yield
+    ray.shutdown()
+
+
+@pytest.fixture
+def executor(request):
+    """The executor section of the test's ``name`` parameter (starting Ray for ray)."""
+
+    def section(name, **changes):
+        if name == "ray":
+            request.getfixturevalue("ray_instance")
+        return {**EXECUTORS[name], **changes}
+
+    return section
+
+
+@pytest.fixture(scope="module")
 def policy(tmp_path_factory):
     from legforge.training import open_run, train
 
@@ -93,21 +115,21 @@ def _with_faults(monkeypatch, marks, times, first=0):
 
 
 @pytest.mark.parametrize("name", list(EXECUTORS))
-def test_every_executor_gives_the_local_costs(name, write, reference, tmp_path):
+def test_every_executor_gives_the_local_costs(name, executor, write, reference, tmp_path):
     out = tmp_path / "run"
-    optimize(load_experiment(write(name, executor=EXECUTORS[name])), out)
+    optimize(load_experiment(write(name, executor=executor(name))), out)
     assert costs(out) == reference  # to the last digit
 
 
 @pytest.mark.parametrize("name", list(EXECUTORS))
 def test_a_worker_killed_mid_candidate_is_replaced_and_the_task_rerun(
-    name, write, reference, tmp_path, monkeypatch
+    name, executor, write, reference, tmp_path, monkeypatch
 ):
     marks = tmp_path / "marks"
     marks.mkdir()
     _with_faults(monkeypatch, marks, times=2)
     out = tmp_path / "run"
-    optimize(load_experiment(write(name, executor=EXECUTORS[name])), out)
+    optimize(load_experiment(write(name, executor=executor(name))), out)
     # 3 generations of 2 tasks and the nominal design: 7 tasks, 2 of them run twice
     assert len(list(marks.iterdir())) == 9
     assert costs(out) == reference
@@ -115,12 +137,12 @@ def test_a_worker_killed_mid_candidate_is_replaced_and_the_task_rerun(
 
 @pytest.mark.parametrize("name", list(EXECUTORS))
 def test_workers_dying_past_the_retry_limit_stop_a_resumable_run(
-    name, write, reference, tmp_path, monkeypatch
+    name, executor, write, reference, tmp_path, monkeypatch
 ):
-    path = write(f"{name}-retries", executor={**EXECUTORS[name], "retries": 1})
+    path = write(f"{name}-retries", executor=executor(name, workers=1, retries=1))
     marks = tmp_path / "marks"
     marks.mkdir()
-    _with_faults(monkeypatch, marks, times=1000, first=2)  # generation 0's 2 tasks pass
+    _with_faults(monkeypatch, marks, times=1000, first=1)  # generation 0's one task passes
     out = tmp_path / "run"
     with pytest.raises(UserError) as err:
         optimize(load_experiment(path), out)
