@@ -16,6 +16,7 @@ from __future__ import annotations
 import abc
 import multiprocessing
 import os
+import signal
 import traceback
 from collections import deque
 from collections.abc import Sequence
@@ -178,6 +179,7 @@ def _describe(exc: BaseException) -> tuple[str, str, str]:
 
 
 def _process_worker(conn, setup, threads: int) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's: it stops us
     try:
         try:
             task = setup(threads)
