@@ -128,27 +128,44 @@ def compare(
 
 @app.command()
 def render(
-    policy: str = typer.Option(..., help="Checkpoint path, run folder or shipped policy name."),
+    policy: str = typer.Option(None, help="Checkpoint path, run folder or shipped policy name."),
     robot: str = typer.Option(None, help="Robot (must be the policy's)."),
     sets: list[str] = typer.Option([], "--set", help="Design parameter NAME=VALUE (repeat)."),
+    run: Path = typer.Option(
+        None, help="An optimisation run folder: its nominal and best designs side by side."
+    ),
     out: Path = typer.Option(..., help="Output GIF file."),
     seconds: float = typer.Option(4.0, help="Clip length, s."),
     speed: float = typer.Option(0.6, help="Forward command, m/s."),
 ):
     """Render a short clip of a design walking (offscreen, MuJoCo with EGL)."""
-    from legforge.builders import parse_sets
+    from legforge.builders import design_dims, parse_sets
     from legforge.policy import design_with, load_policy
     from legforge.render import render_gif
+    from legforge.runfolder import RunFolder
 
     try:
+        summary = None
+        if run is not None:
+            summary = RunFolder(run).read_json("summary.json")
+            if summary is None:
+                raise UserError(f"--run {run}: no summary.json there; is the run finished?")
+            policy = policy or summary["policy"]
+        if policy is None:
+            raise UserError("give --policy (or --run DIR, which names its policy).")
         pol = load_policy(policy)
         if robot is not None and robot != pol.experiment.robot.type:
             raise UserError(f"--robot {robot}: the policy is for '{pol.experiment.robot.type}'.")
-        from legforge.builders import design_dims
-
         dims = design_dims(pol.experiment)
-        design = design_with(dims, parse_sets(sets, dims, pol.experiment.robot.type))
-        path = render_gif(pol, design, out, seconds=seconds, command=(speed, 0.0, 0.0))
+        if summary is not None:
+            designs = [
+                design_with(dims, summary["nominal_design"]),
+                design_with(dims, summary["best_design"]),
+            ]
+        else:
+            designs = [design_with(dims, parse_sets(sets, dims, pol.experiment.robot.type))]
+        path = render_gif(pol, designs, out, seconds=seconds, command=(speed, 0.0, 0.0))
     except UserError as exc:
         fail(exc)
-    console.print(f"wrote {path}")
+    which = " (left: nominal, right: best design)" if summary is not None else ""
+    console.print(f"wrote {path}{which}")

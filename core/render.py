@@ -11,7 +11,7 @@ from legforge.errors import UserError
 
 def render_gif(
     policy,
-    design,
+    designs,
     out: Path,
     *,
     seconds: float = 4.0,
@@ -21,7 +21,19 @@ def render_gif(
     fps: int = 25,
     seed: int = 0,
 ) -> Path:
+    """One clip per design, side by side (left to right), same command and seed."""
     import imageio.v2 as imageio
+
+    clips = [_frames(policy, d, seconds, command, width, height, fps, seed) for d in designs]
+    frame_s = clips[0][1]
+    frames = [np.concatenate(row, axis=1) for row in zip(*(c[0] for c in clips), strict=True)]
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    imageio.mimsave(out, frames, duration=1000 * frame_s, loop=0)
+    return out
+
+
+def _frames(policy, design, seconds, command, width, height, fps, seed):
     import mujoco
 
     from legforge.builders import model_factory
@@ -90,7 +102,4 @@ def render_gif(
             renderer.update_scene(data, camera)
             frames.append(renderer.render().copy())
     renderer.close()
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    imageio.mimsave(out, frames, duration=1000 * every * env.dt, loop=0)
-    return out
+    return frames, every * env.dt

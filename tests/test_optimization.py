@@ -1,5 +1,6 @@
 import json
 
+import imageio.v2 as imageio
 import numpy as np
 import pytest
 import yaml
@@ -193,6 +194,10 @@ def test_optimize_records_every_evaluation_and_summarises(experiment, tmp_path):
     assert "best design" in r.stdout and "improvement" in r.stdout
     assert len(list((out / "optimizer").glob("generation_*.pkl"))) == 3
     assert (out / "cost_vs_generation.png").exists() and (out / "designs.png").exists()
+    gif = tmp_path / "side_by_side.gif"
+    r = run_cli("render", "--run", out, "--out", gif, "--seconds", "0.3")
+    assert r.returncode == 0, r.stderr
+    assert imageio.mimread(gif)[0].shape[:2] == (240, 640)  # nominal | best
 
 
 def test_truncated_last_line_is_dropped_and_re_evaluated(experiment, tmp_path):
