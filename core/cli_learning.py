@@ -137,6 +137,9 @@ def render(
     out: Path = typer.Option(..., help="Output GIF file."),
     seconds: float = typer.Option(4.0, help="Clip length, s."),
     speed: float = typer.Option(0.6, help="Forward command, m/s."),
+    width: int = typer.Option(320, help="Width of one clip, pixels."),
+    height: int = typer.Option(240, help="Height, pixels."),
+    fps: int = typer.Option(25, help="Frames per second."),
 ):
     """Render a short clip of a design walking (offscreen, MuJoCo with EGL)."""
     from legforge.builders import design_dims, parse_sets
@@ -164,7 +167,16 @@ def render(
             ]
         else:
             designs = [design_with(dims, parse_sets(sets, dims, pol.experiment.robot.type))]
-        path = render_gif(pol, designs, out, seconds=seconds, command=(speed, 0.0, 0.0))
+        path = render_gif(
+            pol,
+            designs,
+            out,
+            seconds=seconds,
+            command=(speed, 0.0, 0.0),
+            width=width,
+            height=height,
+            fps=fps,
+        )
     except UserError as exc:
         fail(exc)
     which = " (left: nominal, right: best design)" if summary is not None else ""
