@@ -119,10 +119,13 @@ def optimize(
         folder.create(config)
     setup, pol = _setup(exp, policy)
     optimizer = make_optimizer(exp)
+    recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}
     executor = _start(exp, setup)
     try:
-        return _loop(exp, folder, optimizer, executor, pol, progress)
-    except UserError as exc:
+        return _loop(exp, folder, optimizer, executor, pol, recorded, progress)
+    except ReplayError:
+        raise
+    except UserError as exc:  # lost workers, a full disk: the run can go on from here
         raise UserError(
             f"{exc} Every evaluation recorded so far is in {folder.evaluations}; continue "
             f"with --resume {folder.path}."
@@ -131,8 +134,11 @@ def optimize(
         executor.close()
 
 
-def _loop(exp, folder, optimizer, executor, pol, progress) -> dict:
-    recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}
+class ReplayError(UserError):
+    """The recorded evaluations do not match what the optimiser asks now."""
+
+
+def _loop(exp, folder, optimizer, executor, pol, recorded, progress) -> dict:
     start = time.perf_counter()
     generations = exp.optimizer.generations
     history: list[dict] = []
@@ -147,7 +153,7 @@ def _loop(exp, folder, optimizer, executor, pol, progress) -> dict:
             if r is None:
                 todo.append(i)
             elif not np.allclose(r["design"], d, rtol=0, atol=1e-9):
-                raise UserError(
+                raise ReplayError(
                     f"{folder.evaluations}: generation {g} candidate {i} was {r['design']}, but "
                     f"the optimiser now asks {list(d)}; the run cannot be replayed (was the "
                     f"optimiser or its version changed?). Start a new run."
