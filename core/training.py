@@ -141,6 +141,7 @@ class Trainer:
                 {"name": d.name, "low": d.low, "high": d.high, "nominal": d.nominal}
                 for d in self.factory.dims
             ],
+            "terrain_level": torch.as_tensor(self.env.level),  # curriculum rows, per env
             "rng": {
                 "numpy": self.rng.bit_generator.state,
                 "torch": torch.get_rng_state(),
@@ -170,9 +171,13 @@ class Trainer:
         self.iteration, self.samples = int(payload["iteration"]), int(payload["samples"])
         self.rng.bit_generator.state = payload["rng"]["numpy"]
         self.env.reseed(self.exp.seed + 1_000_003 * self.iteration)  # a fresh, reproducible stream
+        level = payload.get("terrain_level")  # absent in checkpoints made before it was kept
+        if level is not None and len(level) == self.env.num_envs:
+            self.env.level[:] = level.numpy()
         torch.set_rng_state(payload["rng"]["torch"])
         if self.mode == "naive":
             self.env.set_designs(sample_designs(self.factory, self.rng, self.env.num_envs))
+        self.env.reset()  # each robot back on its curriculum row
         self.learner.refresh_obs()
 
 
@@ -262,6 +267,8 @@ def train(exp, mode: str, run_dir: Path, resume: dict | None = None, progress=No
                 "wall_s": wall,
                 **stats.as_dict(),
             }
+            if trainer.env.curriculum:  # mean curriculum row, 0 (easiest) to levels - 1
+                row["terrain_level"] = float(trainer.env.level.mean())
             log.write(json.dumps(row) + "\n")
             log.flush()
             for key, value in row.items():

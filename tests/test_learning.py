@@ -271,3 +271,15 @@ def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
     _, other = tiny(training={"hidden_dims": [16], "init_policy": str(run_dir)})
     with pytest.raises(UserError, match="init_policy"):
         Trainer(other, "specialised", tmp_path / "other")
+
+
+def test_resume_keeps_each_robots_curriculum_row(tiny, tmp_path):
+    _, exp = tiny(training={"terrains": [{"type": "hills"}, {"type": "steps"}]})
+    trainer = Trainer(exp, "specialised", tmp_path / "run")
+    rows = np.arange(trainer.env.num_envs) % len(trainer.factory.ground.levels)
+    trainer.env.level[:] = rows
+    payload = trainer.payload()
+    resumed = Trainer(exp, "specialised", tmp_path / "run", resume=payload)
+    assert np.array_equal(resumed.env.level, rows)
+    centre_y = resumed.factory.ground.tile_centre(rows, np.zeros_like(rows))[:, 1]
+    assert np.all(np.abs(resumed.env.qpos[:, 1] - centre_y) <= 1.0 + 1e-9)  # on its row
