@@ -253,7 +253,17 @@ def train(exp, mode: str, run_dir: Path, resume: dict | None = None, progress=No
     from torch.utils.tensorboard import SummaryWriter
 
     writer = SummaryWriter(str(Path(run_dir) / "tb"))
-    log = (Path(run_dir) / "train.jsonl").open("a")
+    log_path = Path(run_dir) / "train.jsonl"
+    if resume is not None and log_path.exists():  # drop rows past the checkpoint resumed from
+        kept = []
+        for line in log_path.read_text().splitlines():
+            try:
+                if json.loads(line)["iteration"] <= trainer.iteration:
+                    kept.append(line + "\n")
+            except (json.JSONDecodeError, KeyError, TypeError):
+                continue  # a line cut by a kill
+        log_path.write_text("".join(kept))
+    log = log_path.open("a")
     total = exp.training.iterations
     start, first = time.perf_counter(), trainer.iteration
     try:

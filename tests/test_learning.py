@@ -99,10 +99,14 @@ def test_resume_continues_from_the_saved_iteration_with_identical_weights(tiny, 
     assert trainer.iteration == 3
     with pytest.raises(UserError, match="mode 'naive', not 'meta'"):
         open_run(same, "meta", path, None, run_dir)
-    # a resume may extend the budget
+    # a resume may extend the budget; rows logged past the checkpoint are dropped
+    log = run_dir / "train.jsonl"
+    log.write_text(log.read_text() + json.dumps({"iteration": 3}) + "\n" + '{"iter')
     path, longer = tiny(training={**TINY["training"], "iterations": 3})
     train(longer, "naive", run_dir, resume=open_run(longer, "naive", path, None, run_dir)[1])
     assert load_checkpoint(run_dir)["iteration"] == 3
+    rows = [json.loads(line) for line in log.read_text().splitlines()]
+    assert [r["iteration"] for r in rows] == [1, 2, 3] and "mean_reward" in rows[-1]
 
 
 def test_cli_resume_after_training_finishes_the_plan(tiny, tmp_path):
