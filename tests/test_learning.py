@@ -256,7 +256,9 @@ def test_shipped_policy_loads_by_name():
     out = json.loads(r.stdout)
     assert out["policy"].endswith("custom_quadruped-2d-flat.pt") and out["episodes"] == 2
     r = run_cli("evaluate", "--policy", "custom_quadruped-2d-flt")
-    assert r.returncode == 2 and "shipped: custom_quadruped-2d-flat" in r.stderr
+    assert r.returncode == 2 and "shipped: custom_quadruped-2d, custom_quadruped-2d-flat" in (
+        r.stderr
+    )
 
 
 def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
