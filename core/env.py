@@ -155,7 +155,7 @@ class BatchEnv(VecEnv):
         self.design_unit = np.stack([self.factory.to_unit(d) for d in designs])
         self.foot_friction = self.frictions[friction]
         self._read_models(per_env)
-        self.reset_idx(np.arange(self.num_envs))
+        self.reset_idx(np.arange(self.num_envs), episode_end=False)
 
     def _read_models(self, models):
         """Per-environment constants, read from each compiled model (never patched)."""
@@ -195,13 +195,16 @@ class BatchEnv(VecEnv):
         level = np.where(level > top, (u * (top + 1)).astype(int), level)
         self.level[ids] = np.clip(level, 0, top)
 
-    def reset_idx(self, ids: np.ndarray) -> None:
+    def reset_idx(self, ids: np.ndarray, episode_end: bool = True) -> None:
+        """Start new episodes; the curriculum moves rows only at real episode ends (a fall or
+        the time limit), not when a reset cuts an episode short (new designs, ``reset()``)."""
         ids = np.asarray(ids, dtype=int)
         if len(ids) == 0:
             return
         n = len(ids)
         u = self._draw(ids, 11)
-        self._update_levels(ids, u[:, 0])
+        if episode_end:
+            self._update_levels(ids, u[:, 0])
         if self.ground is not None:
             if not self.curriculum:
                 self.level[ids] = (u[:, 1] * len(self.ground.levels)).astype(int)
@@ -233,7 +236,7 @@ class BatchEnv(VecEnv):
         self._warnings[ids] = self.batch.warning[ids][:, _BAD_WARNINGS, 1]
 
     def reset(self) -> TensorDict:
-        self.reset_idx(np.arange(self.num_envs))
+        self.reset_idx(np.arange(self.num_envs), episode_end=False)
         return self.get_observations()
 
     # --- stepping --------------------------------------------------------------------

@@ -64,8 +64,14 @@ class Trainer:
         self.factory = model_factory(exp, curriculum_levels=levels, sections=terrains)
         self.rng = np.random.default_rng(exp.seed)
         torch.manual_seed(exp.seed)
+        # meta tasks reset every robot when they change designs, so episodes never reach
+        # their end, where the curriculum moves robots: meta training draws rows uniformly
         self.env = BatchEnv(
-            self.factory, t.num_envs, commands=t.commands, seed=exp.seed, curriculum=levels > 0
+            self.factory,
+            t.num_envs,
+            commands=t.commands,
+            seed=exp.seed,
+            curriculum=levels > 0 and mode != "meta",
         )
         self.learner = Learner(self.env, t, t.steps_per_env, device=self.device)
         self.iteration = 0

@@ -289,3 +289,14 @@ def test_resume_keeps_each_robots_curriculum_row(tiny, tmp_path):
     assert np.array_equal(resumed.env.level, rows)
     centre_y = resumed.factory.ground.tile_centre(rows, np.zeros_like(rows))[:, 1]
     assert np.all(np.abs(resumed.env.qpos[:, 1] - centre_y) <= 1.0 + 1e-9)  # on its row
+
+
+def test_cut_episodes_do_not_move_the_curriculum_and_meta_draws_rows(tiny, tmp_path):
+    _, exp = tiny(training={"terrains": [{"type": "hills"}]})
+    env = Trainer(exp, "specialised", tmp_path / "spec").env
+    env.level[:] = 4
+    env.set_designs(env.designs)  # a reset that cuts every episode short
+    env.reset()
+    assert np.all(env.level == 4)
+    meta = Trainer(exp, "meta", tmp_path / "meta").env
+    assert not meta.curriculum and len(np.unique(meta.level)) > 3  # uniform over rows
