@@ -3,6 +3,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
@@ -41,3 +42,42 @@ objective: {type: C_tau}
 optimizer: {type: cmaes, generations: 2, population: 4}
 seed: 3
 """
+
+
+# A tiny optimisation: 3 generations of 3 candidates of a meta-policy trained for one
+# outer update (tests/test_optimization.py, tests/test_faults.py).
+TRAIN = {
+    "robot": {
+        "type": "custom_quadruped",
+        "design": [{"type": "thigh_length_scale"}, {"type": "shank_length_scale"}],
+    },
+    "terrain": {"type": "flat"},
+    "objective": {"type": "C_tau"},
+    "optimizer": {"type": "cmaes", "generations": 3, "population": 3, "sigma": 0.3},
+    "training": {
+        "iterations": 1,
+        "num_envs": 16,
+        "steps_per_env": 8,
+        "num_mini_batches": 2,
+        "num_learning_epochs": 1,
+        "hidden_dims": [16, 16],
+        "meta": {"meta_batch": 2},
+    },
+    "adaptation": {"updates": 1, "steps_per_env": 6, "num_envs": 8},
+    "evaluation": {"steps": 10},
+    "seed": 2,
+}
+
+
+@pytest.fixture(scope="module")
+def meta_policy(tmp_path_factory):
+    from legforge.loader import load_experiment
+    from legforge.training import open_run, train
+
+    tmp = tmp_path_factory.mktemp("policy")
+    path = tmp / "train.yaml"
+    path.write_text(yaml.safe_dump(TRAIN))
+    exp = load_experiment(path)
+    run_dir, _ = open_run(exp, "meta", path, tmp / "meta", None)
+    train(exp, "meta", run_dir)
+    return run_dir

@@ -23,8 +23,7 @@ from legforge.loader import load_experiment
 from legforge.optimization import optimize
 from legforge.testing import KillWorker
 
-from .conftest import run_cli
-from .test_optimization import TRAIN
+from .conftest import TRAIN, run_cli
 
 EXECUTORS = {
     "process": {"type": "process", "workers": 2},
@@ -55,24 +54,11 @@ def executor(request):
 
 
 @pytest.fixture(scope="module")
-def policy(tmp_path_factory):
-    from legforge.training import open_run, train
-
-    tmp = tmp_path_factory.mktemp("policy")
-    path = tmp / "train.yaml"
-    path.write_text(yaml.safe_dump(TRAIN))
-    exp = load_experiment(path)
-    run_dir, _ = open_run(exp, "meta", path, tmp / "meta", None)
-    train(exp, "meta", run_dir)
-    return run_dir
-
-
-@pytest.fixture(scope="module")
-def write(policy, tmp_path_factory):
+def write(meta_policy, tmp_path_factory):
     tmp = tmp_path_factory.mktemp("experiments")
 
     def make(name="exp", **changes):
-        data = {**json.loads(json.dumps(TRAIN)), "policy": str(policy), **changes}
+        data = {**json.loads(json.dumps(TRAIN)), "policy": str(meta_policy), **changes}
         path = tmp / f"{name}.yaml"
         path.write_text(yaml.safe_dump(data))
         return path
