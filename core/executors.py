@@ -89,7 +89,6 @@ class PoolExecutor(Executor):
         super().__init__(config)
         self.handles: list = []
         self.setup = None
-        self.replaced = 0  # workers replaced after dying (for reports and tests)
 
     @property
     def workers(self) -> int:
@@ -130,7 +129,6 @@ class PoolExecutor(Executor):
                     queue.appendleft(i)
                 self._discard(self.handles[w])
                 self.handles[w] = self._spawn(1)[0]
-                self.replaced += 1
                 continue
             kind, payload = outcome
             if kind != "ok":
@@ -147,9 +145,6 @@ class PoolExecutor(Executor):
             self._discard(handle)
         self.handles = []
 
-    def worker_pids(self) -> list[int]:
-        return [self._pid(h) for h in self.handles]
-
     @abc.abstractmethod
     def _spawn(self, n: int) -> list:
         """Start ``n`` workers and wait until each has run ``setup``."""
@@ -165,10 +160,6 @@ class PoolExecutor(Executor):
     @abc.abstractmethod
     def _discard(self, handle) -> None:
         """Stop a worker (it may be dead already)."""
-
-    @abc.abstractmethod
-    def _pid(self, handle) -> int:
-        """The worker's process id."""
 
 
 def _describe(exc: BaseException) -> tuple[str, str, str]:
@@ -274,9 +265,6 @@ class ProcessExecutor(PoolExecutor):
                 handle.process.join(timeout=5)
         handle.conn.close()
 
-    def _pid(self, handle):
-        return handle.pid
-
 
 # --- ray -------------------------------------------------------------------------------
 
@@ -377,9 +365,6 @@ class RayExecutor(PoolExecutor):
         import ray
 
         ray.kill(handle.actor, no_restart=True)
-
-    def _pid(self, handle):
-        return handle.pid
 
     def close(self):
         super().close()
