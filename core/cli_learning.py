@@ -9,6 +9,7 @@ import typer
 from rich.table import Table
 
 from legforge.cli import app, console, experiment_file, fail
+from legforge.config import with_nominal
 from legforge.errors import UserError
 
 
@@ -19,6 +20,9 @@ def train(
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
     resume: Path = typer.Option(None, help="Continue the run in this folder."),
     iterations: int = typer.Option(None, help="Override training.iterations (e.g. to extend)."),
+    sets: list[str] = typer.Option(
+        [], "--set", help="Nominal design NAME=VALUE, the design a specialised policy trains on."
+    ),
 ):
     """Train a policy (PPO from rsl-rl; MAML for meta), checkpointing as it goes."""
     from legforge.live import TrainingView
@@ -33,6 +37,7 @@ def train(
         training = exp.training.model_copy(update={"iterations": iterations})
         exp = exp.model_copy(update={"training": training})
     try:
+        exp = with_nominal(exp, sets)
         run_dir, payload = open_run(exp, mode, file, out, resume)
         console.print(f"training [bold]{mode}[/] policy, run folder {run_dir}")
         with TrainingView(console, mode) as view:

@@ -253,3 +253,19 @@ def _cached_model(registry: Registry) -> type[ExperimentBase]:
 
 def experiment_model(registry: Registry | None = None) -> type[ExperimentBase]:
     return _cached_model(registry or get_registry())
+
+
+def with_nominal(exp: ExperimentBase, sets: list[str]) -> ExperimentBase:
+    """``exp`` with the nominal design moved to ``NAME=VALUE`` pairs (checked like --set)."""
+    if not sets:
+        return exp
+    from legforge.builders import parse_sets
+    from legforge.model_factory import DesignDim
+
+    dims = [DesignDim(e.name, None, e.low, e.high, e.nominal) for e in exp.robot.design]
+    values = parse_sets(sets, dims, exp.robot.type)
+    design = [
+        e.model_copy(update={"nominal": values[e.name]}) if e.name in values else e
+        for e in exp.robot.design
+    ]
+    return exp.model_copy(update={"robot": exp.robot.model_copy(update={"design": design})})

@@ -30,7 +30,7 @@ class _View:
 
 
 class TrainingView(_View):
-    """Iteration, reward, velocity error, fall rate, samples/s, time split, ETA."""
+    """Iteration, reward, velocity error, falls among ended episodes, samples/s, time split, ETA."""
 
     def __init__(self, console, mode: str):
         super().__init__(console)
@@ -45,7 +45,7 @@ class TrainingView(_View):
             "iteration": f"{done}/{report.total}",
             "reward": f"{s.mean_reward:.3f}",
             "vel error m/s": f"{s.vel_error_mps:.3f}",
-            "fall rate": f"{s.fall_rate:.1%}",
+            "falls": f"{s.falls}/{s.episodes} ended",  # rollouts are shorter than episodes
             "samples/s": f"{s.samples / max(report.wall_s, 1e-9):.0f}",
             "sim / policy / update": f"{s.sim_s / busy:.0%} / {s.policy_s / busy:.0%} / "
             f"{s.update_s / busy:.0%}",

@@ -234,7 +234,8 @@ def open_run(exp, mode: str, source: Path, out: Path | None, resume: Path | None
             diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
             raise UserError(
                 f"--resume {run_dir}: the run was made from a different experiment "
-                f"(sections that differ: {', '.join(diff)}). Resume with the same file."
+                f"(sections that differ: {', '.join(diff)}). Resume with the same file and "
+                f"--set options, or with {run_dir / 'config.yaml'}."
             )
         return run_dir, payload
     if out is None:

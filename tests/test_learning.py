@@ -112,11 +112,18 @@ def test_resume_continues_from_the_saved_iteration_with_identical_weights(tiny, 
 def test_cli_resume_after_training_finishes_the_plan(tiny, tmp_path):
     path, _ = tiny()
     run = tmp_path / "cli-run"
-    r = run_cli("train", path, "--mode", "specialised", "--out", run)
+    at = ("--set", "thigh_length_scale=0.7")  # the design the specialised policy trains on
+    r = run_cli("train", path, "--mode", "specialised", *at, "--out", run)
     assert r.returncode == 0, r.stderr
+    assert load_checkpoint(run)["design_space"][0]["nominal"] == 0.7
     r = run_cli("train", path, "--mode", "specialised", "--resume", run)
+    assert r.returncode == 2 and "config.yaml" in r.stderr and "--set" in r.stderr
+    r = run_cli("train", path, "--mode", "specialised", *at, "--resume", run)
     assert r.returncode == 0, r.stderr
     assert load_checkpoint(run)["iteration"] == 2
+    r = run_cli("train", path, "--set", "thigh_length_scale=1.6", "--out", tmp_path / "x")
+    assert r.returncode == 2 and "outside its bounds [0.6, 1.4]" in r.stderr
+    assert not (tmp_path / "x").exists()
     r = run_cli("train", path, "--mode", "specialised", "--out", run)
     assert r.returncode == 2 and "already holds a training run" in r.stderr
 
