@@ -23,6 +23,9 @@ def train(
     sets: list[str] = typer.Option(
         [], "--set", help="Nominal design NAME=VALUE, the design a specialised policy trains on."
     ),
+    init_policy: str = typer.Option(
+        None, help="Start from this policy (name, checkpoint, run folder): overrides the file's."
+    ),
 ):
     """Train a policy (PPO from rsl-rl; MAML for meta), checkpointing as it goes."""
     from legforge.live import TrainingView
@@ -31,11 +34,11 @@ def train(
 
     exp = experiment_file(file)
     mode = mode or exp.training.mode
-    if iterations is not None:
-        if iterations < 1:
-            fail(UserError(f"--iterations {iterations}: give a positive number."))
-        training = exp.training.model_copy(update={"iterations": iterations})
-        exp = exp.model_copy(update={"training": training})
+    if iterations is not None and iterations < 1:
+        fail(UserError(f"--iterations {iterations}: give a positive number."))
+    changes = {"iterations": iterations, "init_policy": init_policy}
+    changes = {k: v for k, v in changes.items() if v is not None}
+    exp = exp.model_copy(update={"training": exp.training.model_copy(update=changes)})
     try:
         exp = with_nominal(exp, sets)
         run_dir, payload = open_run(exp, mode, file, out, resume)

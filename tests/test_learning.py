@@ -124,6 +124,10 @@ def test_cli_resume_after_training_finishes_the_plan(tiny, tmp_path):
     r = run_cli("train", path, "--set", "thigh_length_scale=1.6", "--out", tmp_path / "x")
     assert r.returncode == 2 and "outside its bounds [0.6, 1.4]" in r.stderr
     assert not (tmp_path / "x").exists()
+    r = run_cli("train", path, "--init-policy", run, "--iterations", "1", "--out", tmp_path / "y")
+    assert r.returncode == 0, r.stderr  # a new run that starts from the first one's weights
+    saved = yaml.safe_load((tmp_path / "y" / "config.yaml").read_text())["training"]
+    assert saved["init_policy"] == str(run) and saved["iterations"] == 1
     r = run_cli("train", path, "--mode", "specialised", "--out", run)
     assert r.returncode == 2 and "already holds a training run" in r.stderr
 
