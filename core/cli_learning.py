@@ -98,11 +98,17 @@ def compare(
         exp.output.name or f"{file.stem}-compare-{time.strftime('%Y%m%d-%H%M%S')}"
     )
 
+    def design(values) -> str:
+        return "(" + ", ".join(f"{v:.2f}" for v in values) + ")"
+
+    def score(r) -> str:
+        return f"{r['mean_reward']:.3f} ({r['fall_rate']:.0%} falls)"
+
     def show(i, n, row):
         console.print(
-            f"[{i}/{n}] design {row['design']}: naive {row['naive']['mean_reward']:.3f} -> "
-            f"{row['naive_adapted']['mean_reward']:.3f}, meta {row['meta']['mean_reward']:.3f} "
-            f"-> {row['meta_adapted']['mean_reward']:.3f}",
+            f"[{i}/{n}] design {design(row['design'])}: naive {score(row['naive'])} -> "
+            f"{score(row['naive_adapted'])}, meta {score(row['meta'])} -> "
+            f"{score(row['meta_adapted'])}",
             highlight=False,
         )
 
@@ -110,22 +116,19 @@ def compare(
         result = run_compare(exp, out, progress=show)
     except UserError as exc:
         fail(exc)
+    keys = ("naive", "naive_adapted", "meta", "meta_adapted")
     table = Table(
-        "design", "naive", "naive adapted", "meta", "meta adapted", title="mean reward per step"
+        "design",
+        *(k.replace("_", " ") for k in keys),
+        title="mean reward per step (share of episodes that fell)",
     )
     for row in result["grid"]:
-        table.add_row(
-            ", ".join(f"{v:.2f}" for v in row["design"]),
-            *(
-                f"{row[k]['mean_reward']:.3f}"
-                for k in ("naive", "naive_adapted", "meta", "meta_adapted")
-            ),
-        )
+        table.add_row(design(row["design"]), *(score(row[k]) for k in keys))
     console.print(table)
     for s in result["specialised"]:
         console.print(
-            f"at {s['design']}: specialised {s['specialised']['mean_reward']:.3f}, "
-            f"meta adapted {s['meta_adapted']['mean_reward']:.3f}",
+            f"at {design(s['design'])}: specialised {score(s['specialised'])}, "
+            f"meta adapted {score(s['meta_adapted'])}",
             highlight=False,
         )
     console.print(
