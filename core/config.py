@@ -260,10 +260,8 @@ def with_nominal(exp: ExperimentBase, sets: list[str]) -> ExperimentBase:
     if not sets:
         return exp
     from legforge.builders import parse_sets
-    from legforge.model_factory import DesignDim
 
-    dims = [DesignDim(e.name, None, e.low, e.high, e.nominal) for e in exp.robot.design]
-    values = parse_sets(sets, dims, exp.robot.type)
+    values = parse_sets(sets, exp.robot.design, exp.robot.type)  # entries carry the bounds
     design = [
         e.model_copy(update={"nominal": values[e.name]}) if e.name in values else e
         for e in exp.robot.design

@@ -1,6 +1,6 @@
 # The naive policy `legforge compare` sets against the meta-policy: plain PPO, each
 # environment's design drawn uniformly from [0.6, 1.4]^2 and redrawn every episode length,
-# flat ground, about as many samples as custom_quadruped-2d-flat (70 minutes on 2 cores):
+# flat ground, about as many samples as custom_quadruped-2d-flat (64 minutes on 2 cores):
 #   legforge train examples/train_naive_2d.yaml --out ~/legforge-runs/naive-2d
 robot:
   type: custom_quadruped
