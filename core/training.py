@@ -162,13 +162,13 @@ class Trainer:
 
     def _initialise(self, policy: str) -> None:
         """Start from another policy's actor and critic (a fresh optimiser)."""
-        payload = load_checkpoint(policy)
+        payload = fit_design_inputs(load_checkpoint(policy), [d.name for d in self.factory.dims])
         try:
             self.learner.load(payload, optimizer=False)
         except RuntimeError as exc:
             raise UserError(
                 f"training.init_policy {policy}: its networks do not fit this experiment "
-                f"(another robot, design space or hidden_dims?): {str(exc).splitlines()[0]}"
+                f"(another robot or hidden_dims?): {str(exc).splitlines()[0]}"
             ) from None
         self.learner.refresh_obs()
 
@@ -185,6 +185,37 @@ class Trainer:
             self.env.set_designs(sample_designs(self.factory, self.rng, self.env.num_envs))
         self.env.reset()  # each robot back on its curriculum row
         self.learner.refresh_obs()
+
+
+def fit_design_inputs(payload: dict, names: list[str]) -> dict:
+    """``payload``'s networks with design inputs for ``names`` (the last observations).
+
+    A policy trained over other design dimensions (a 2-D length policy starting a 4-D run
+    of lengths and gears) keeps its weights for the dimensions both spaces share; a new
+    dimension's input starts with zero weights, so the start policy acts as before, and its
+    normaliser as for a design uniform on [-1, 1]. Payloads whose design space already
+    matches come back as they are.
+    """
+    source = [d["name"] for d in payload.get("design_space", [])]
+    if source == names or not source:
+        return payload
+    out = dict(payload)
+    for part in ("actor", "critic"):
+        state = dict(payload[part])
+        width = state["mlp.0.weight"].shape[1]
+        base = width - len(source)
+        for key, value in state.items():
+            if key == "mlp.0.weight" or key.startswith("obs_normalizer._"):
+                new = torch.zeros(*value.shape[:-1], base + len(names), dtype=value.dtype)
+                if key != "mlp.0.weight":  # mean 0, variance 1/3: uniform on [-1, 1]
+                    new[..., base:] = {"_mean": 0.0, "_var": 1 / 3, "_std": 3**-0.5}[key[15:]]
+                new[..., :base] = value[..., :base]
+                for j, name in enumerate(names):
+                    if name in source:
+                        new[..., base + j] = value[..., base + source.index(name)]
+                state[key] = new
+        out[part] = state
+    return out
 
 
 def _accumulate(total: Stats, s: Stats) -> None:

@@ -289,6 +289,25 @@ def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
     with pytest.raises(UserError, match="init_policy"):
         Trainer(other, "specialised", tmp_path / "other")
 
+    # a 2-D policy starts a run over other design dimensions: shared inputs keep their
+    # weights (in the new order), a new dimension's input starts at zero
+    dims = ["knee_gear_ratio", "shank_length_scale", "thigh_length_scale"]
+    robot = {"type": "custom_quadruped", "design": [{"type": d} for d in dims]}
+    _, wider = tiny(robot=robot, training={"init_policy": str(run_dir)})
+    trainer = Trainer(wider, "specialised", tmp_path / "wider")
+    for part, net in (("actor", trainer.learner.alg.actor), ("critic", trainer.learner.alg.critic)):
+        w0, w = first[part]["mlp.0.weight"], net.state_dict()["mlp.0.weight"]
+        base = w0.shape[1] - 2  # thigh, shank last
+        assert w.shape[1] == base + 3 and torch.equal(w[:, :base], w0[:, :base])
+        assert not w[:, base].any()
+        assert torch.equal(w[:, base + 1], w0[:, base + 1])
+        assert torch.equal(w[:, base + 2], w0[:, base])
+        var = net.state_dict()["obs_normalizer._var"][0]
+        assert (
+            var[base] == pytest.approx(1 / 3)
+            and var[base + 2] == first[part]["obs_normalizer._var"][0, base]
+        )
+
 
 def test_resume_keeps_each_robots_curriculum_row(tiny, tmp_path):
     _, exp = tiny(training={"terrains": [{"type": "hills"}, {"type": "steps"}]})
