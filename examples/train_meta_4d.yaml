@@ -1,7 +1,7 @@
 # The shipped custom_quadruped-4d meta-policy: first-order MAML (M = 5) over the 4-D space
-# of thigh and shank scale [0.6, 1.4] and hip and knee gear ratio, on flat ground, hills
-# and steps mixed, fine-tuned from the 2-D meta-policy custom_quadruped-2d (the networks do
-# not see the design, so a 2-D policy starts a 4-D run). Hours on 2 cores:
+# of thigh and shank scale [0.6, 1.4] and hip and knee gear ratio, on flat ground, started
+# from the naive 2-D policy custom_quadruped-2d-naive (its design inputs for the two lengths
+# keep their weights, the two gear inputs start at zero). Hours on 2 cores:
 #   legforge train examples/train_meta_4d.yaml --out ~/legforge-runs/meta-4d
 #   legforge train examples/train_meta_4d.yaml --resume ~/legforge-runs/meta-4d
 robot:
@@ -20,9 +20,5 @@ training:
   steps_per_env: 50
   checkpoint_every: 5
   meta: {meta_batch: 5, inner_steps: 1}
-  terrains:
-    - {type: flat}
-    - {type: hills}
-    - {type: steps}
-  init_policy: custom_quadruped-2d
+  init_policy: custom_quadruped-2d-naive
 seed: 0

@@ -1,4 +1,5 @@
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -7,14 +8,15 @@ import yaml
 
 from legforge.adaptation import Adapter, evaluate_policy
 from legforge.builders import model_factory
-from legforge.checkpoints import load_checkpoint
+from legforge.checkpoints import SHIPPED_DIR, load_checkpoint
 from legforge.env import BatchEnv
 from legforge.errors import UserError
 from legforge.learning import Learner
 from legforge.loader import load_experiment
+from legforge.policy import load_policy
 from legforge.training import Trainer, open_run, train
 
-from .conftest import run_cli
+from .conftest import EXAMPLES, run_cli
 
 TINY = {
     "robot": {
@@ -267,9 +269,31 @@ def test_shipped_policy_loads_by_name():
     out = json.loads(r.stdout)
     assert out["policy"].endswith("custom_quadruped-2d-flat.pt") and out["episodes"] == 2
     r = run_cli("evaluate", "--policy", "custom_quadruped-2d-flt")
-    assert r.returncode == 2 and "shipped: custom_quadruped-2d, custom_quadruped-2d-flat" in (
-        r.stderr
+    assert (
+        r.returncode == 2
+        and "shipped: anymal_b-flat, custom_quadruped-2d, custom_quadruped-2d-flat" in (r.stderr)
     )
+
+
+@pytest.mark.parametrize(
+    "path", sorted(EXAMPLES.rglob("*.yaml")), ids=lambda p: str(p.relative_to(EXAMPLES))
+)
+def test_every_policy_an_example_names_ships_and_fits_it(path):
+    """An example's policies are shipped; those it scores with are for its robot and design
+    (a training's start policy may be another's: fit_design_inputs, the anymal_b run)."""
+    data = yaml.safe_load(path.read_text())
+    compare = data.get("compare") or {}
+    scored = [data.get("policy"), compare.get("meta"), compare.get("naive")]
+    at_own_design = compare.get("specialised", [])
+    start = [(data.get("training") or {}).get("init_policy")]
+    dims = [d["type"] for d in data["robot"]["design"]]
+    for name in filter(None, scored + at_own_design + start):
+        policy = load_policy(name)
+        assert Path(policy.path).parent == SHIPPED_DIR, name
+        if name in scored + at_own_design:
+            assert policy.experiment.robot.type == data["robot"]["type"], name
+        if name in scored:
+            assert [d["name"] for d in policy.payload["design_space"]] == dims, name
 
 
 def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
