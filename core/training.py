@@ -188,7 +188,7 @@ class Trainer:
 
 
 def fit_design_inputs(payload: dict, names: list[str]) -> dict:
-    """``payload``'s networks with design inputs for ``names`` (the last observations).
+    """``payload``'s networks with inputs for the design ``names`` (the observation's end).
 
     A policy trained over other design dimensions (a 2-D length policy starting a 4-D run
     of lengths and gears) keeps its weights for the dimensions both spaces share; a new
@@ -208,7 +208,8 @@ def fit_design_inputs(payload: dict, names: list[str]) -> dict:
             if key == "mlp.0.weight" or key.startswith("obs_normalizer._"):
                 new = torch.zeros(*value.shape[:-1], base + len(names), dtype=value.dtype)
                 if key != "mlp.0.weight":  # mean 0, variance 1/3: uniform on [-1, 1]
-                    new[..., base:] = {"_mean": 0.0, "_var": 1 / 3, "_std": 3**-0.5}[key[15:]]
+                    uniform = {"_mean": 0.0, "_var": 1 / 3, "_std": 3**-0.5}
+                    new[..., base:] = uniform[key.removeprefix("obs_normalizer.")]
                 new[..., :base] = value[..., :base]
                 for j, name in enumerate(names):
                     if name in source:
