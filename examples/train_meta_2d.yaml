@@ -3,7 +3,7 @@
 # fine-tuned from the flat-ground policy custom_quadruped-2d-flat. Hours on 2 cores:
 #   legforge train examples/train_meta_2d.yaml --out ~/legforge-runs/meta-2d
 #   legforge train examples/train_meta_2d.yaml --resume ~/legforge-runs/meta-2d
-# or, to go on from the shipped policy in a new run folder:
+# or, to go on from the shipped policy in a new run folder (a poor start, MODELS.md):
 #   legforge train examples/train_meta_2d.yaml --init-policy custom_quadruped-2d --out DIR
 robot:
   type: custom_quadruped
