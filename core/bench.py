@@ -16,12 +16,12 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from legforge.builders import robot_dims
-from legforge.config import CommandRanges
-from legforge.env import BatchEnv
-from legforge.model_factory import ModelFactory
-from legforge.registry import get_registry
-from legforge.terrain_field import TerrainField
+from legforge.api.registry import get_registry
+from legforge.config.schema import CommandRanges
+from legforge.sim.builders import robot_dims
+from legforge.sim.env import BatchEnv
+from legforge.sim.factory import ModelFactory
+from legforge.sim.terrain_field import TerrainField
 
 
 def _env(robot_name: str, terrain: str, num_envs: int, nthread: int, seed: int) -> BatchEnv:
@@ -104,9 +104,9 @@ def bench_train(exp, iterations: int = 3, repeats: int = 3, progress=None) -> di
     environment's own steps/s at the same size, and the wall time of one adaptation."""
     import tempfile
 
-    from legforge.adaptation import Adapter
-    from legforge.builders import model_factory
-    from legforge.training import Trainer
+    from legforge.learn.adaptation import Adapter
+    from legforge.learn.training import Trainer
+    from legforge.sim.builders import model_factory
 
     out: dict = {
         "num_envs": exp.training.num_envs,
@@ -167,8 +167,8 @@ def bench_optimize(
     """
     import tempfile
 
-    from legforge.optimization import _evaluator, make_optimizer
-    from legforge.runfolder import RunFolder
+    from legforge.design.optimization import _evaluator, make_optimizer
+    from legforge.runs.folder import RunFolder
 
     exp = exp.model_copy(
         update={
@@ -253,7 +253,7 @@ def bench_executors(
     result's ``wall_s``), per candidate, and as a share of the evaluation time; machine
     noise between generations does not enter it.
     """
-    from legforge.optimization import _setup, make_optimizer, run_tasks
+    from legforge.design.optimization import _setup, make_optimizer, run_tasks
 
     registry = get_registry()
     setup, pol = _setup(exp, policy)

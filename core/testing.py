@@ -33,7 +33,7 @@ class _Scaler:
 
 
 def _kind_of(cls) -> str:
-    from legforge.registry import KINDS
+    from legforge.api.registry import KINDS
 
     for kind, (_, base, _) in KINDS.items():
         if isinstance(cls, type) and issubclass(cls, base):

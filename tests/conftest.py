@@ -71,8 +71,8 @@ TRAIN = {
 
 @pytest.fixture(scope="module")
 def meta_policy(tmp_path_factory):
-    from legforge.loader import load_experiment
-    from legforge.training import open_run, train
+    from legforge.config.loader import load_experiment
+    from legforge.learn.training import open_run, train
 
     tmp = tmp_path_factory.mktemp("policy")
     path = tmp / "train.yaml"

@@ -2,8 +2,8 @@ import json
 
 import pytest
 
-from legforge.errors import ExperimentError
-from legforge.loader import load_experiment
+from legforge.api.errors import ExperimentError
+from legforge.config.loader import load_experiment
 
 from .conftest import EXAMPLES, VALID, run_cli
 

@@ -2,7 +2,7 @@
 
 import re
 
-from legforge import hookspecs
+from legforge.api import hookspecs
 
 from .conftest import ROOT
 

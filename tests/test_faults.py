@@ -16,11 +16,11 @@ import pytest
 import torch
 import yaml
 
-from legforge import optimization
-from legforge.errors import UserError
-from legforge.generation import WORST_COST, GenerationEvaluator
-from legforge.loader import load_experiment
-from legforge.optimization import optimize
+from legforge.api.errors import UserError
+from legforge.config.loader import load_experiment
+from legforge.design import optimization
+from legforge.design.generation import WORST_COST, GenerationEvaluator
+from legforge.design.optimization import optimize
 from legforge.testing import KillWorker
 
 from .conftest import TRAIN, run_cli

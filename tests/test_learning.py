@@ -6,15 +6,15 @@ import pytest
 import torch
 import yaml
 
-from legforge.adaptation import Adapter, evaluate_policy
-from legforge.builders import model_factory
-from legforge.checkpoints import SHIPPED_DIR, load_checkpoint
-from legforge.env import BatchEnv
-from legforge.errors import UserError
-from legforge.learning import Learner
-from legforge.loader import load_experiment
-from legforge.policy import load_policy
-from legforge.training import Trainer, open_run, train
+from legforge.api.errors import UserError
+from legforge.config.loader import load_experiment
+from legforge.learn.adaptation import Adapter, evaluate_policy
+from legforge.learn.checkpoints import SHIPPED_DIR, load_checkpoint
+from legforge.learn.policy import load_policy
+from legforge.learn.ppo import Learner
+from legforge.learn.training import Trainer, open_run, train
+from legforge.sim.builders import model_factory
+from legforge.sim.env import BatchEnv
 
 from .conftest import EXAMPLES, run_cli
 

@@ -10,9 +10,9 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from legforge.config import ExperimentBase
-from legforge.errors import ExperimentError
-from legforge.loader import load_experiment
+from legforge.api.errors import ExperimentError
+from legforge.config.loader import load_experiment
+from legforge.config.schema import ExperimentBase
 
 from .conftest import EXAMPLES
 

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 import yaml
 
-from legforge.errors import PluginError
-from legforge.loader import load_experiment
-from legforge.optimization import _evaluator
+from legforge.api.errors import PluginError
+from legforge.api.registry import get_registry
+from legforge.config.loader import load_experiment
+from legforge.design.optimization import _evaluator
 from legforge.plugins import objectives as obj
-from legforge.registry import get_registry
 
 from .conftest import TRAIN, run_cli
 

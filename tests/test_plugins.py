@@ -5,8 +5,8 @@ import sys
 import pytest
 
 from legforge import api, hookimpl
-from legforge.errors import PluginError
-from legforge.registry import KINDS, Registry, get_registry
+from legforge.api.errors import PluginError
+from legforge.api.registry import KINDS, Registry, get_registry
 from legforge.testing import check_plugin
 
 from .conftest import run_cli

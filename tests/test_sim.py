@@ -5,14 +5,14 @@ import numpy as np
 import pytest
 import torch
 
-from legforge.builders import robot_dims
-from legforge.config import CommandRanges
-from legforge.env import BatchEnv
-from legforge.gait import LegGeometry
-from legforge.model_factory import ModelFactory, describe
+from legforge.api.registry import get_registry
+from legforge.config.schema import CommandRanges
 from legforge.plugins.robots.quadruped import LEGS
-from legforge.registry import get_registry
-from legforge.terrain_field import TerrainField
+from legforge.sim.builders import robot_dims
+from legforge.sim.env import BatchEnv
+from legforge.sim.factory import ModelFactory, describe
+from legforge.sim.gait import LegGeometry
+from legforge.sim.terrain_field import TerrainField
 
 from .conftest import run_cli
 

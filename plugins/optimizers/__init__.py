@@ -97,8 +97,8 @@ class NevergradOptimizer(_Nevergrad):
     Config = NevergradConfig
 
     def _make(self, param):
-        from legforge.errors import PluginError
-        from legforge.registry import did_you_mean
+        from legforge.api.errors import PluginError
+        from legforge.api.registry import did_you_mean
 
         registry = ng.optimizers.registry
         if self.config.name not in registry:

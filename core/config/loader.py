@@ -8,9 +8,9 @@ from typing import Any, get_args
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from legforge.config import ExperimentBase, experiment_model
-from legforge.errors import ExperimentError
-from legforge.registry import Registry, did_you_mean
+from legforge.api.errors import ExperimentError
+from legforge.api.registry import Registry, did_you_mean
+from legforge.config.schema import ExperimentBase, experiment_model
 
 MAX_ERRORS = 5
 

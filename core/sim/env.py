@@ -18,9 +18,9 @@ import torch
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
-from legforge import gait, rewards
-from legforge.model_factory import ModelFactory
 from legforge.plugins.robots.quadruped import LEGS
+from legforge.sim import gait, rewards
+from legforge.sim.factory import ModelFactory
 
 # height scan around each foot: the centre and 8 points on a 10 cm circle (our choice)
 _ANGLES = np.linspace(0, 2 * np.pi, 8, endpoint=False)

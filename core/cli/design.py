@@ -8,8 +8,8 @@ import numpy as np
 import typer
 from rich.table import Table
 
+from legforge.api.errors import UserError
 from legforge.cli import app, console, experiment_file, fail
-from legforge.errors import UserError
 
 
 def _print_summary(summary: dict, run_dir: Path) -> None:
@@ -26,9 +26,9 @@ def _print_summary(summary: dict, run_dir: Path) -> None:
 
 
 def _optimize(file: Path, policy, out, resume) -> tuple[Path, dict]:
-    from legforge.live import OptimizeView
-    from legforge.optimization import default_run_dir
-    from legforge.optimization import optimize as run_optimize
+    from legforge.cli.live import OptimizeView
+    from legforge.design.optimization import default_run_dir
+    from legforge.design.optimization import optimize as run_optimize
 
     exp = experiment_file(file)
     run_dir = Path(resume) if resume else (out or default_run_dir(exp, file, "optimize"))
@@ -66,9 +66,9 @@ def costmap(
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
 ):
     """Score every design of a grid for several objectives in one batch evaluation."""
-    from legforge.optimization import costmap as run_costmap
-    from legforge.optimization import default_run_dir
-    from legforge.report import report as make_report
+    from legforge.design.optimization import costmap as run_costmap
+    from legforge.design.optimization import default_run_dir
+    from legforge.design.report import report as make_report
 
     exp = experiment_file(file)
     try:
@@ -79,7 +79,7 @@ def costmap(
     run_dir = out or default_run_dir(exp, file, "costmap")
     names = [n.strip() for n in objectives.split(",") if n.strip()]
     try:
-        from legforge.registry import get_registry
+        from legforge.api.registry import get_registry
 
         for n in names:
             get_registry().get("objectives", n)
@@ -111,7 +111,7 @@ def report(
     costmap_dir: Path = typer.Option(None, "--costmap", help="A costmap run to draw under."),
 ):
     """Tables and plots from a run folder."""
-    from legforge.report import report as make_report
+    from legforge.design.report import report as make_report
 
     try:
         result = make_report(run_dir, costmap_dir)
@@ -137,7 +137,7 @@ def run(
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
 ):
     """Optimise, make the report, print the summary."""
-    from legforge.report import report as make_report
+    from legforge.design.report import report as make_report
 
     run_dir, summary = _optimize(file, policy, out, None)
     try:

@@ -6,10 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
-from legforge.checkpoints import atomic_write_bytes
-from legforge.errors import UserError
-from legforge.generation import WORST_COST
-from legforge.runfolder import RunFolder
+from legforge.api.errors import UserError
+from legforge.design.generation import WORST_COST
+from legforge.runs.atomic import atomic_write_bytes
+from legforge.runs.folder import RunFolder
 
 
 def _plt():

@@ -15,12 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
-from legforge.builders import design_dims
-from legforge.errors import UserError
-from legforge.generation import EvaluatorSetup, split
-from legforge.policy import load_policy
-from legforge.registry import get_registry
-from legforge.runfolder import RunFolder
+from legforge.api.errors import UserError
+from legforge.api.registry import get_registry
+from legforge.design.generation import EvaluatorSetup, split
+from legforge.learn.policy import load_policy
+from legforge.runs.folder import RunFolder
+from legforge.sim.builders import design_dims
 
 
 @dataclass

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from legforge.errors import UserError
-from legforge.model_factory import DesignDim, ModelFactory
-from legforge.registry import Registry, did_you_mean, get_registry
-from legforge.terrain_field import TerrainField
+from legforge.api.errors import UserError
+from legforge.api.registry import Registry, did_you_mean, get_registry
+from legforge.sim.factory import DesignDim, ModelFactory
+from legforge.sim.terrain_field import TerrainField
 
 
 def design_dims(exp, registry: Registry | None = None) -> list[DesignDim]:

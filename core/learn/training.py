@@ -21,12 +21,12 @@ import numpy as np
 import torch
 import yaml
 
-from legforge.adaptation import adapt_together, prepare
-from legforge.builders import model_factory, training_terrains
-from legforge.checkpoints import load_checkpoint, save_checkpoint
-from legforge.env import BatchEnv
-from legforge.errors import UserError
-from legforge.learning import Learner, Stats, parameter_names, resolve_device
+from legforge.api.errors import UserError
+from legforge.learn.adaptation import adapt_together, prepare
+from legforge.learn.checkpoints import load_checkpoint, save_checkpoint
+from legforge.learn.ppo import Learner, Stats, parameter_names, resolve_device
+from legforge.sim.builders import model_factory, training_terrains
+from legforge.sim.env import BatchEnv
 
 MODES = ("specialised", "naive", "meta")
 CURRICULUM_LEVELS = 10

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from legforge.adaptation import Adapter, evaluate_policy
-from legforge.builders import model_factory, parse_sets
-from legforge.env import BatchEnv
-from legforge.errors import UserError
-from legforge.learning import Learner, resolve_device
-from legforge.policy import design_with, load_policy, with_terrain
+from legforge.api.errors import UserError
+from legforge.learn.adaptation import Adapter, evaluate_policy
+from legforge.learn.policy import design_with, load_policy, with_terrain
+from legforge.learn.ppo import Learner, resolve_device
+from legforge.sim.builders import model_factory, parse_sets
+from legforge.sim.env import BatchEnv
 
 
 def evaluate_command(policy_name, robot, sets, terrain, adapt, episodes, seconds, seed) -> dict:

@@ -28,7 +28,7 @@ from pydantic import Field
 
 from legforge import hookimpl
 from legforge.api import Executor, PluginConfig
-from legforge.errors import UserError
+from legforge.api.errors import UserError
 
 
 class LocalExecutor(Executor):

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import yaml
 
-from legforge.checkpoints import atomic_write_bytes
-from legforge.errors import UserError
+from legforge.runs.atomic import atomic_write_bytes
+from legforge.api.errors import UserError
 
 
 class RunFolder:

@@ -11,7 +11,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from legforge.errors import UserError
+from legforge.api.errors import UserError
 
 app = typer.Typer(
     help="legforge: optimal design of legged robots with meta reinforcement learning.",
@@ -38,7 +38,7 @@ def print_error(exc: UserError) -> None:
 @app.command()
 def plugins(as_json: bool = typer.Option(False, "--json", help="Print JSON.")):
     """List every installed plugin by kind: name, distribution, description."""
-    from legforge.registry import KINDS, get_registry
+    from legforge.api.registry import KINDS, get_registry
 
     try:
         kinds = get_registry().kinds
@@ -64,7 +64,7 @@ def plugins(as_json: bool = typer.Option(False, "--json", help="Print JSON.")):
 @app.command()
 def validate(file: Path = typer.Argument(..., help="Experiment YAML file.")):
     """Check an experiment file; print a one-line summary or the errors (exit 2)."""
-    from legforge.loader import load_experiment
+    from legforge.config.loader import load_experiment
 
     try:
         exp = load_experiment(file)
@@ -83,7 +83,7 @@ def validate(file: Path = typer.Argument(..., help="Experiment YAML file.")):
 @app.command()
 def schema():
     """Print the JSON schema of the experiment file format (every installed plugin)."""
-    from legforge.config import experiment_model
+    from legforge.config.schema import experiment_model
 
     try:
         model = experiment_model()
@@ -101,10 +101,10 @@ def describe(
     """The built design as a user checks it: masses, link lengths, joint limits."""
     import numpy as np
 
-    from legforge.builders import parse_sets, robot_dims
-    from legforge.gait import LegGeometry
-    from legforge.model_factory import ModelFactory
-    from legforge.model_factory import describe as describe_model
+    from legforge.sim.builders import parse_sets, robot_dims
+    from legforge.sim.factory import ModelFactory
+    from legforge.sim.factory import describe as describe_model
+    from legforge.sim.gait import LegGeometry
 
     try:
         bot, dims = robot_dims(robot)
@@ -167,7 +167,7 @@ app.add_typer(bench_app, name="bench")
 
 
 def experiment_file(file: Path):
-    from legforge.loader import load_experiment
+    from legforge.config.loader import load_experiment
 
     try:
         return load_experiment(file)
@@ -177,21 +177,13 @@ def experiment_file(file: Path):
 
 def _register() -> None:
     """Import the modules whose commands hang on ``app`` (kept apart to stay short)."""
-    from legforge import cli_bench, cli_learning, cli_optimize  # noqa: F401
+    from legforge.cli import bench, design, learning  # noqa: F401
 
 
 def main() -> None:
     _register()
-    # under `python -m legforge.cli` this file runs as __main__; the commands hang on the
-    # app of the imported module legforge.cli
-    from legforge import cli
-
     try:
-        cli.app()
+        app()
     except UserError as exc:  # raised outside a command's own handler
         print_error(exc)
         sys.exit(2)
-
-
-if __name__ == "__main__":
-    main()

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import typer
 
+from legforge.api.errors import UserError
 from legforge.cli import bench_app, console, experiment_file, fail
-from legforge.errors import UserError
 
 
 @bench_app.command("env")
@@ -65,7 +65,7 @@ def bench_train_cmd(
 ):
     """Training samples/s (naive, meta) split into sim / policy / update; one adaptation's time."""
     from legforge.bench import bench_train
-    from legforge.config import experiment_model
+    from legforge.config.schema import experiment_model
 
     if file is not None:
         exp = experiment_file(file)

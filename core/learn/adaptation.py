@@ -17,8 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from legforge.env import BatchEnv
-from legforge.learning import Learner, Stats
+from legforge.learn.ppo import Learner, Stats
+from legforge.sim.env import BatchEnv
 
 
 @dataclass

@@ -15,9 +15,9 @@ import mujoco
 import numpy as np
 
 from legforge.api import DesignParameter, Robot
-from legforge.errors import UserError
+from legforge.api.errors import UserError
 from legforge.plugins.robots.quadruped import LEGS
-from legforge.terrain_field import TerrainField
+from legforge.sim.terrain_field import TerrainField
 
 
 @dataclass(frozen=True)

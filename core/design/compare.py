@@ -14,13 +14,13 @@ from pathlib import Path
 
 import numpy as np
 
-from legforge.adaptation import Adapter, evaluate_policy
-from legforge.builders import model_factory
-from legforge.checkpoints import atomic_write_bytes
-from legforge.env import BatchEnv
-from legforge.errors import UserError
-from legforge.learning import Learner, resolve_device
-from legforge.policy import load_policy
+from legforge.api.errors import UserError
+from legforge.learn.adaptation import Adapter, evaluate_policy
+from legforge.learn.policy import load_policy
+from legforge.learn.ppo import Learner, resolve_device
+from legforge.runs.atomic import atomic_write_bytes
+from legforge.sim.builders import model_factory
+from legforge.sim.env import BatchEnv
 
 
 def _scorer(exp, cfg, seed):

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from legforge.errors import UserError
+from legforge.api.errors import UserError
 
 
 def render_gif(
@@ -36,10 +36,10 @@ def render_gif(
 def _frames(policy, design, seconds, command, width, height, fps, seed):
     import mujoco
 
-    from legforge.builders import model_factory
-    from legforge.config import CommandRanges
-    from legforge.env import BatchEnv
-    from legforge.learning import Learner
+    from legforge.config.schema import CommandRanges
+    from legforge.learn.ppo import Learner
+    from legforge.sim.builders import model_factory
+    from legforge.sim.env import BatchEnv
 
     exp = policy.experiment
     factory = model_factory(exp)

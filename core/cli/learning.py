@@ -8,9 +8,9 @@ from pathlib import Path
 import typer
 from rich.table import Table
 
+from legforge.api.errors import UserError
 from legforge.cli import app, console, experiment_file, fail
-from legforge.config import with_nominal
-from legforge.errors import UserError
+from legforge.config.schema import with_nominal
 
 
 @app.command()
@@ -28,9 +28,9 @@ def train(
     ),
 ):
     """Train a policy (PPO from rsl-rl; MAML for meta), checkpointing as it goes."""
-    from legforge.live import TrainingView
-    from legforge.training import open_run
-    from legforge.training import train as run_training
+    from legforge.cli.live import TrainingView
+    from legforge.learn.training import open_run
+    from legforge.learn.training import train as run_training
 
     exp = experiment_file(file)
     mode = mode or exp.training.mode
@@ -63,7 +63,7 @@ def evaluate(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """Reward, velocity tracking error and fall rate of a policy on one design."""
-    from legforge.evaluation import evaluate_command
+    from legforge.learn.evaluation import evaluate_command
 
     try:
         result = evaluate_command(policy, robot, sets, terrain, adapt, episodes, seconds, seed)
@@ -91,7 +91,7 @@ def compare(
     """Meta vs naive (before and after adaptation) on a grid; meta vs specialised."""
     import time
 
-    from legforge.compare import run_compare
+    from legforge.design.compare import run_compare
 
     exp = experiment_file(file)
     out = out or Path(exp.output.dir).expanduser() / (
@@ -153,10 +153,10 @@ def render(
     fps: int = typer.Option(25, help="Frames per second."),
 ):
     """Render a short clip of a design walking (offscreen, MuJoCo with EGL)."""
-    from legforge.builders import design_dims, parse_sets
-    from legforge.policy import design_with, load_policy
-    from legforge.render import render_gif
-    from legforge.runfolder import RunFolder
+    from legforge.learn.policy import design_with, load_policy
+    from legforge.learn.render import render_gif
+    from legforge.runs.folder import RunFolder
+    from legforge.sim.builders import design_dims, parse_sets
 
     try:
         summary = None

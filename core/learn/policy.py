@@ -7,9 +7,9 @@ from dataclasses import dataclass
 import numpy as np
 from pydantic import ValidationError
 
-from legforge.checkpoints import load_checkpoint
-from legforge.config import experiment_model
-from legforge.errors import UserError
+from legforge.api.errors import UserError
+from legforge.config.schema import experiment_model
+from legforge.learn.checkpoints import load_checkpoint
 
 
 @dataclass

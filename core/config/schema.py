@@ -12,7 +12,7 @@ from typing import Annotated, Any, ClassVar, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
 
-from legforge.registry import Registry, get_registry
+from legforge.api.registry import Registry, get_registry
 
 
 class Section(BaseModel):
@@ -259,7 +259,7 @@ def with_nominal(exp: ExperimentBase, sets: list[str]) -> ExperimentBase:
     """``exp`` with the nominal design moved to ``NAME=VALUE`` pairs (checked like --set)."""
     if not sets:
         return exp
-    from legforge.builders import parse_sets
+    from legforge.sim.builders import parse_sets
 
     values = parse_sets(sets, exp.robot.design, exp.robot.type)  # entries carry the bounds
     design = [

@@ -16,12 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from legforge.adaptation import Timing, adapt_together, make_learners
-from legforge.builders import model_factory
-from legforge.config import experiment_model
-from legforge.env import BatchEnv
-from legforge.learning import resolve_device
-from legforge.registry import get_registry
+from legforge.api.registry import get_registry
+from legforge.config.schema import experiment_model
+from legforge.learn.adaptation import Timing, adapt_together, make_learners
+from legforge.learn.ppo import resolve_device
+from legforge.sim.builders import model_factory
+from legforge.sim.env import BatchEnv
 
 WORST_COST = 1e12  # handed to the optimiser when a candidate cannot be scored (see reason)
 

@@ -16,8 +16,9 @@ from dataclasses import dataclass
 
 import pluggy
 
-from legforge import api, hookspecs
-from legforge.errors import PluginError
+from legforge.api import contracts as api
+from legforge.api import hookspecs
+from legforge.api.errors import PluginError
 
 ENTRY_POINT_GROUP = "legforge"
 ENV_VAR = "LEGFORGE_PLUGINS"

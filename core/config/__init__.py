@@ -1,0 +1,1 @@
+"""``legforge.config``: the experiment schema, YAML loading, and overrides from the command line."""

@@ -1,0 +1,1 @@
+"""``legforge.design``: scoring candidate designs, the ask / tell loop, cost maps, comparisons."""

@@ -1,0 +1,1 @@
+"""``legforge.learn``: PPO (rsl-rl), rollouts, adaptation, training, checkpoints and policies."""

@@ -1,0 +1,1 @@
+"""``legforge.sim``: designs to MuJoCo models, terrain, and the batched locomotion environment."""
