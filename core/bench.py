@@ -36,20 +36,19 @@ def bench_env_once(env: BatchEnv, steps: int, rng: np.random.Generator) -> tuple
     """(env steps/s, physics control steps/s) over ``steps`` control steps from one state."""
     n, sub = env.num_envs, env.substeps
     actions = torch.from_numpy(rng.normal(size=(steps, n, env.num_actions)).astype(np.float32))
-    start_state = env.batch.state.copy()
-    env.control_log = np.zeros((steps * sub, n, env.ctrl.shape[1]))
-    env.control_log_at = 0
+    start_state = env.backend.state.copy()
+    env.control_log = []
     t0 = time.perf_counter()
     for k in range(steps):
         env.step(actions[k])
     env_s = time.perf_counter() - t0
     # the torques the env applied, per substep, replayed from the same start state
-    controls = np.ascontiguousarray(env.control_log.transpose(1, 0, 2))
+    controls = np.ascontiguousarray(np.stack(env.control_log).transpose(1, 0, 2))
     env.control_log = None
-    env.batch.state[:] = start_state
-    env.batch.forward()
+    env.backend.state[:] = start_state
+    env.backend.forward()
     t0 = time.perf_counter()
-    env.batch.rollout(steps * sub, control=controls, record=())
+    env.backend.rollout(steps * sub, control=controls)
     physics_s = time.perf_counter() - t0
     return n * steps / env_s, n * steps / physics_s
 

@@ -5,26 +5,24 @@ from ``legforge`` itself (``hookimpl``); nothing else in legforge is a plugin's 
 """
 
 from legforge.api.contracts import (
-    DesignDefault,
-    DesignParameter,
-    DesignParameterConfig,
     Executor,
     Objective,
     Optimizer,
     OptimizerConfig,
-    Plugin,
-    PluginConfig,
-    Robot,
     Terrain,
     TerrainConfig,
+    TrainingAlgorithm,
 )
 from legforge.api.errors import ExperimentError, PluginError, UserError
+from legforge.api.plugin import Plugin, PluginConfig
+from legforge.api.robot import DesignDefault, DesignParameter, DesignParameterConfig, Leg, Robot
 
 __all__ = [
     "DesignDefault",
     "DesignParameter",
     "DesignParameterConfig",
     "Executor",
+    "Leg",
     "ExperimentError",
     "Objective",
     "Optimizer",
@@ -35,5 +33,6 @@ __all__ = [
     "Robot",
     "Terrain",
     "TerrainConfig",
+    "TrainingAlgorithm",
     "UserError",
 ]

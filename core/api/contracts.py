@@ -1,4 +1,4 @@
-"""The contracts a plugin implements: one base class per plugin kind.
+"""The contracts of the plugin kinds other than robots (``legforge.api.robot``).
 
 A plugin class sets ``name`` (what a user writes after ``type:``), documents
 itself in its docstring (the first line is the one-line description that
@@ -10,110 +10,13 @@ checks a class against its contract.
 from __future__ import annotations
 
 import abc
-import inspect
 from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING, Any, ClassVar, Literal
+from typing import Any, ClassVar, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import Field
 
-if TYPE_CHECKING:
-    import mujoco
-
-
-class PluginConfig(BaseModel):
-    """Base of every plugin's Config: unknown keys are errors."""
-
-    model_config = ConfigDict(extra="forbid")
-
-
-class Plugin(abc.ABC):
-    """Base of every plugin class."""
-
-    name: ClassVar[str]
-    Config: ClassVar[type[PluginConfig]] = PluginConfig
-
-    def __init__(self, config: PluginConfig | None = None):
-        self.config = config if config is not None else self.Config()
-
-    def __getstate__(self):
-        # Section models are built at run time from the registry and cannot be pickled by
-        # reference; a pickled plugin (an optimiser's saved state) carries its config as data.
-        state = self.__dict__.copy()
-        state["config"] = self.config.model_dump(mode="json")
-        return state
-
-    def __setstate__(self, state):
-        config = {k: v for k, v in state["config"].items() if k != "type"}
-        self.__dict__.update({**state, "config": type(self).Config.model_validate(config)})
-
-    @classmethod
-    def description(cls) -> str:
-        """First line of the class's own docstring (not inherited)."""
-        doc = inspect.cleandoc(cls.__dict__.get("__doc__") or "")
-        return doc.strip().splitlines()[0] if doc.strip() else ""
-
-
-# --- robots and their design --------------------------------------------------------
-
-
-class DesignDefault(BaseModel):
-    """A robot's default range for one design parameter."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
-    nominal: float
-    low: float
-    high: float
-
-
-class Robot(Plugin):
-    """A legged robot built in code as a ``mujoco.MjSpec``."""
-
-    design_defaults: ClassVar[dict[str, DesignDefault]] = {}
-    """Design parameters this robot supports, by design-parameter plugin name."""
-
-    @abc.abstractmethod
-    def build_spec(self) -> mujoco.MjSpec:
-        """A fresh spec of the robot at its nominal design (no terrain)."""
-
-
-class DesignParameterConfig(PluginConfig):
-    """Bounds and nominal value of one design parameter; defaults come from the robot."""
-
-    low: float | None = Field(None, description="Lower bound (default: the robot's).")
-    high: float | None = Field(None, description="Upper bound (default: the robot's).")
-    nominal: float | None = Field(
-        None, description="Nominal value, the optimiser's start (default: the robot's)."
-    )
-
-    @model_validator(mode="after")
-    def _nominal_in_bounds(self):
-        missing = [k for k in ("low", "high", "nominal") if getattr(self, k) is None]
-        if missing:
-            raise ValueError(
-                f"the robot gives no default {', '.join(missing)} for this parameter; "
-                "set low, high and nominal"
-            )
-        if not self.low < self.high:
-            raise ValueError(f"low ({self.low}) must be below high ({self.high})")
-        if not self.low <= self.nominal <= self.high:
-            raise ValueError(
-                f"nominal {self.nominal} is outside the bounds [{self.low}, {self.high}]"
-            )
-        return self
-
-
-class DesignParameter(Plugin):
-    """An editor that changes a robot's spec, before compilation, for one scalar value."""
-
-    Config: ClassVar[type[PluginConfig]] = DesignParameterConfig
-    unit: ClassVar[str] = ""
-    """Unit of the value (empty for a dimensionless scale)."""
-
-    @abc.abstractmethod
-    def apply(self, spec: mujoco.MjSpec, robot: Robot, value: float) -> None:
-        """Edit ``spec`` (built by ``robot``) in place for this parameter at ``value``."""
-
+from legforge.api.plugin import Plugin, PluginConfig
 
 # --- terrains ---------------------------------------------------------------------------
 
@@ -155,7 +58,7 @@ class Objective(Plugin):
     """A cost computed from the per-step signals of a rollout (lower is better)."""
 
     signals: ClassVar[tuple[str, ...]] = ()
-    """Names of the per-step signals the cost reads (see ``legforge.objectives``)."""
+    """Names of the per-step signals the cost reads, from ``legforge.api.signals.SIGNALS``."""
 
     @abc.abstractmethod
     def __call__(self, signals: dict[str, np.ndarray]) -> np.ndarray:
@@ -229,3 +132,31 @@ class Executor(Plugin):
 
     def close(self) -> None:
         """Release workers; the default holds none."""
+
+
+class TrainingAlgorithm(Plugin):
+    """How a policy is trained over the design space, one iteration at a time.
+
+    legforge builds the run, a ``legforge.learn.training.TrainingRun``: the experiment
+    ``exp``, the batched environment ``env`` over the training terrains (every robot at the
+    nominal design), the rsl-rl PPO ``learner`` on it, the model ``factory``, the run's numpy
+    ``rng`` and ``sample_designs(n)``. It calls ``start(run)`` once before the first
+    iteration of a new run, ``resumed(run)`` after a checkpoint was restored, then
+    ``iteration(run)`` until the budget is spent, and checkpoints the learner and the random
+    streams. The algorithm's options are its ``Config``, written beside the common training
+    keys (``training: {type: NAME, iterations: ..., OPTION: ...}``).
+    """
+
+    cuts_episodes: ClassVar[bool] = False
+    """True when iterations reset robots before their episodes end (meta-learning tasks do):
+    the terrain curriculum, which moves robots at episode ends, then draws rows at random."""
+
+    def start(self, run) -> None:  # noqa: B027 - optional hook
+        """Prepare a new run (draw the first designs, ...); the default does nothing."""
+
+    def resumed(self, run) -> None:  # noqa: B027 - optional hook
+        """Carry on after a checkpoint was restored; the default does nothing."""
+
+    @abc.abstractmethod
+    def iteration(self, run):
+        """One iteration (rollouts and updates); returns its ``legforge.learn.ppo.Stats``."""

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import pluggy
 
-from legforge.api import contracts as api
+from legforge import api
 from legforge.api import hookspecs
 from legforge.api.errors import PluginError
 

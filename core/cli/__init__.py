@@ -114,10 +114,11 @@ def describe(
     factory = ModelFactory(bot, dims, ground=None)
     design = np.array([values.get(d.name, d.nominal) for d in dims])
     model = factory.model(design)
-    pose = bot.default_joint_pos().reshape(1, 4, 3)
-    foot_radius = float(model.geom_size[model.geom("LF_foot").id, 0])
-    height = float(LegGeometry.from_models([model]).standing_height(pose, foot_radius)[0])
-    info = describe_model(model, standing_height_m=height)
+    pose = bot.default_joint_pos().reshape(1, len(bot.legs), 3)
+    foot_radius = float(model.geom_size[model.geom(bot.legs[0].foot_geom).id, 0])
+    geometry = LegGeometry.from_models([model], bot.legs)
+    height = float(geometry.standing_height(pose, foot_radius)[0])
+    info = describe_model(model, bot, standing_height_m=height)
     info = {
         "robot": robot,
         "design": dict(zip([d.name for d in dims], design.tolist(), strict=True)),

@@ -1,8 +1,13 @@
 """``BatchEnv``: many legged-robot simulations, each with its own design, as an rsl-rl VecEnv.
 
-Physics runs on ``mujoco.batch.Batch``; simulation i runs the model of its own
-design (``set_models``). The PD loop with the torque-speed envelope runs at every
-physics substep (vectorised numpy), the policy at ``1 / (timestep * substeps)``.
+Physics runs on a ``Backend`` (``mujoco.batch``); simulation i runs the model of its own
+design. The joint drives (``motors``) run at every physics substep, the policy at
+``1 / (timestep * substeps)``. The parts of the MDP live in their own modules: the gait
+(``gait``), commands (``commands``), spawn points and curriculum (``curriculum``), the
+state they read (``state``), reward (``rewards``), terminations (``terminations``),
+objective signals (``signals``) and observations (``observations``); this class holds
+the per-environment buffers and calls them in order. Everything about the robot comes
+from its contract (``legforge.api.Robot``).
 
 Observation groups: ``policy`` holds everything, the privileged terms (contacts,
 height scan, design vector) included, as in the paper, since design optimisation
@@ -12,36 +17,18 @@ happens in simulation; rsl-rl's ``obs_groups`` maps it to both actor and critic.
 from __future__ import annotations
 
 import mujoco
-import mujoco.batch
 import numpy as np
 import torch
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
-from legforge.plugins.robots.quadruped import LEGS
-from legforge.sim import gait, rewards
-from legforge.sim.factory import ModelFactory
-
-# height scan around each foot: the centre and 8 points on a 10 cm circle (our choice)
-_ANGLES = np.linspace(0, 2 * np.pi, 8, endpoint=False)
-SCAN_XY = np.concatenate([[[0.0, 0.0]], 0.1 * np.stack([np.cos(_ANGLES), np.sin(_ANGLES)], 1)])
-_BAD_WARNINGS = [
-    int(w)
-    for w in (
-        mujoco.mjtWarning.mjWARN_BADQPOS,
-        mujoco.mjtWarning.mjWARN_BADQVEL,
-        mujoco.mjtWarning.mjWARN_BADQACC,
-    )
-]
-NUM_ACTIONS = 16  # 4 frequency offsets + 4 x 3 foot residuals
-OTHER_BODIES = [f"{leg}_{part}_contact" for leg in LEGS for part in ("thigh", "shank")]
-
-
-def quat_rotate_inverse(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Rotate world vectors ``v (n, 3)`` into the frames of unit quaternions ``q (n, 4)`` wxyz."""
-    w, xyz = q[:, :1], q[:, 1:]
-    t = 2.0 * np.cross(xyz, v)
-    return v - w * t + np.cross(xyz, t)
+from legforge.sim import gait, motors, observations, rewards, terminations
+from legforge.sim.backend import Backend
+from legforge.sim.commands import Commands
+from legforge.sim.curriculum import TerrainRows
+from legforge.sim.factory import ModelFactory, contact_sensor
+from legforge.sim.signals import objective_signals
+from legforge.sim.state import robot_state
 
 
 class BatchEnv(VecEnv):
@@ -64,45 +51,46 @@ class BatchEnv(VecEnv):
         friction_bins: int = 8,
         device: str = "cpu",
     ):
-        self.factory, self.num_envs, self.commands = factory, num_envs, commands
+        self.factory, self.num_envs, self.robot = factory, num_envs, factory.robot
         self.ground = factory.ground
         if num_envs % groups:
             raise ValueError(f"{num_envs} environments do not split into {groups} groups")
         self.group_size = num_envs // groups
         self.reseed(seed)
         self.curriculum, self.substeps, self.device = curriculum, substeps, device
-        self.num_actions = NUM_ACTIONS
+        legs = self.robot.legs
+        self.num_actions = 4 * len(legs)  # a frequency offset and a 3-D foot residual per leg
         self.cfg = {"episode_s": episode_s, "substeps": substeps}
         self.frictions = np.linspace(*friction_range, friction_bins)
         base = factory.model(factory.nominal)
         self.dt = base.opt.timestep * substeps
         self.max_episode_length = int(round(episode_s / self.dt))
-        self.batch = mujoco.batch.Batch(base, num_envs, nthread=nthread)
-        self.qpos, self.qvel = self.batch.bind("qpos"), self.batch.bind("qvel")
-        self.ctrl = self.batch.bind("ctrl")
-        self.xpos, self.sensordata = self.batch.bind("xpos"), self.batch.bind("sensordata")
+        self.backend = Backend(base, num_envs, nthread=nthread)
+        self.qpos, self.qvel, self.ctrl = self.backend.qpos, self.backend.qvel, self.backend.ctrl
+        self.xpos, self.sensordata = self.backend.xpos, self.backend.sensordata
         self._ids(base)
-        self.default_q = np.tile(factory.robot.default_joint_pos(), (num_envs, 1))
-        self.kp, self.kd = factory.robot.pd_gains()
-        n = num_envs
+        self.default_q = np.tile(self.robot.default_joint_pos(), (num_envs, 1))
+        self.phase_offsets = gait.phase_offsets(legs)
+        n, joints = num_envs, 3 * len(legs)
         self.episode_length_buf = torch.zeros(n, dtype=torch.long)
-        self.phase = np.zeros((n, 4))
-        self.frequency = np.full((n, 4), gait.BASE_FREQUENCY_HZ)
-        self.cmd = np.zeros((n, 3))
-        self.resample_at = np.zeros(n, dtype=int)
-        self.actions = np.zeros((n, 2, NUM_ACTIONS))  # the last two
-        self.targets = np.zeros((n, 2, 12))  # foot targets at t-1, t-2
+        self.phase = np.zeros((n, len(legs)))
+        self.frequency = np.full((n, len(legs)), gait.BASE_FREQUENCY_HZ)
+        self.commands = Commands(commands, n, self.dt)
+        self.rows = TerrainRows(self.ground, n, curriculum)
+        self.actions = np.zeros((n, 2, self.num_actions))  # the last two
+        self.targets = np.zeros((n, 2, joints))  # foot targets at t-1, t-2
         self.q_des = self.default_q.copy()
         self.spawn_xy = np.zeros((n, 2))
-        self.level = np.zeros(n, dtype=int)
-        self.col = np.zeros(n, dtype=int)
-        self.tau = np.zeros((n, 12))
+        self.tau = np.zeros((n, joints))
         self.diverged_total = 0
-        self.control_log: np.ndarray | None = None  # (steps * substeps, n, nu) when set
-        self.control_log_at = 0
-        self._warnings = np.zeros((n, len(_BAD_WARNINGS)))
+        self.control_log: list | None = None  # each substep's torques, when set (benchmarks)
         self.signals: dict[str, np.ndarray] = {}
         self.set_designs(np.tile(factory.nominal, (n, 1)) if designs is None else designs)
+
+    @property
+    def level(self) -> np.ndarray:
+        """Each environment's curriculum row ``(num_envs,)``, 0 the easiest."""
+        return self.rows.level
 
     # --- randomness ------------------------------------------------------------------
 
@@ -125,16 +113,22 @@ class BatchEnv(VecEnv):
     # --- designs ---------------------------------------------------------------------
 
     def _ids(self, model):
-        def sensor(name):
-            i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, name)
+        """Addresses of what the robot contract names, in the compiled model."""
+
+        def sensor(body):
+            i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, contact_sensor(body))
             return model.sensor_adr[i]
 
+        legs = self.robot.legs
         self.foot_body = [
-            mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{leg}_FOOT") for leg in LEGS
+            mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, leg.foot_body) for leg in legs
         ]
-        self.foot_sensor = [sensor(f"{leg}_foot_contact") for leg in LEGS]
-        self.other_sensor = [sensor(name) for name in OTHER_BODIES] + [sensor("base_contact")]
-        self.base_sensor = sensor("base_contact")
+        self.foot_sensor = [sensor(leg.foot_body) for leg in legs]
+        self.base_sensor = sensor(self.robot.base_body)
+        self.other_sensor = [sensor(b) for b in self.robot.contact_bodies()] + [self.base_sensor]
+        first = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, self.robot.joint_names[0])
+        q0, d0, joints = model.jnt_qposadr[first], model.jnt_dofadr[first], 3 * len(legs)
+        self.q_slice, self.qd_slice = slice(q0, q0 + joints), slice(d0, d0 + joints)
 
     def set_designs(self, designs: np.ndarray) -> None:
         """Give environment i the design ``designs[i]`` (``(num_envs, D)``) and reset all."""
@@ -149,7 +143,7 @@ class BatchEnv(VecEnv):
             if key not in models:
                 models[key] = self.factory.model(unique[key[0]], float(self.frictions[key[1]]))
             per_env.append(models[key])
-        self.batch.set_models(per_env)
+        self.backend.set_models(per_env)
         self.models = per_env
         self.designs = designs
         self.design_unit = np.stack([self.factory.to_unit(d) for d in designs])
@@ -159,41 +153,20 @@ class BatchEnv(VecEnv):
 
     def _read_models(self, models):
         """Per-environment constants, read from each compiled model (never patched)."""
-        n = self.num_envs
-        self.legs = gait.LegGeometry.from_models(models)
-        self.limits = np.stack([m.actuator_user[:, :3].T for m in models])  # (n, 3, 12)
+        n, legs = self.num_envs, self.robot.legs
+        self.geometry = gait.LegGeometry.from_models(models, legs)
+        self.limits = np.stack([self.robot.motor_limits(m) for m in models])  # (n, 3, joints)
+        kp, kd = zip(*(self.robot.pd_gains(m) for m in models), strict=True)
+        self.kp, self.kd = _per_env(kp, 3 * len(legs)), _per_env(kd, 3 * len(legs))
         self.total_mass = np.array([m.body_mass.sum() for m in models])
-        foot = mujoco.mj_name2id(models[0], mujoco.mjtObj.mjOBJ_GEOM, "LF_foot")
+        foot = mujoco.mj_name2id(models[0], mujoco.mjtObj.mjOBJ_GEOM, legs[0].foot_geom)
         self.foot_radius = float(models[0].geom_size[foot, 0])
-        pose = self.default_q.reshape(n, 4, 3)
-        self.stance = self.legs.forward(pose)  # (n, 4, 3), relative to the HAA joints
-        self.standing_height = self.legs.standing_height(pose, self.foot_radius)
-        self.clearance = gait.CLEARANCE_SHARE * (self.legs.thigh + self.legs.shank)
+        pose = self.default_q.reshape(n, len(legs), 3)
+        self.stance = self.geometry.forward(pose)  # (n, legs, 3), relative to the HAA joints
+        self.standing_height = self.geometry.standing_height(pose, self.foot_radius)
+        self.clearance = gait.CLEARANCE_SHARE * (self.geometry.thigh + self.geometry.shank)
 
     # --- resets ----------------------------------------------------------------------
-
-    def _set_commands(self, ids, u):
-        """Commands from uniforms ``u (n, 4)``: three values and the time to the next one."""
-        c = self.commands
-        lows = np.array([c.v_x_mps[0], c.v_y_mps[0], c.w_z_rad_s[0]])
-        highs = np.array([c.v_x_mps[1], c.v_y_mps[1], c.w_z_rad_s[1]])
-        self.cmd[ids] = lows + u[:, :3] * (highs - lows)
-        wait_s = -np.log1p(-u[:, 3]) * c.resample_s  # exponential, mean resample_s
-        self.resample_at[ids] = self.episode_length_buf.numpy()[ids] + 1 + (wait_s / self.dt)
-
-    def _update_levels(self, ids, u):
-        if self.ground is None or len(self.ground.levels) < 2 or not self.curriculum:
-            return
-        walked = np.linalg.norm(self.qpos[ids, :2] - self.spawn_xy[ids], axis=1)
-        t = self.episode_length_buf.numpy()[ids] * self.dt
-        expected = np.linalg.norm(self.cmd[ids, :2], axis=1) * t
-        up = walked > 0.4 * self.ground.tile_m
-        down = (walked < 0.4 * expected) & ~up
-        top = len(self.ground.levels) - 1
-        level = self.level[ids] + up - down
-        # envs that master the hardest row go to a random row, as in legged_gym
-        level = np.where(level > top, (u * (top + 1)).astype(int), level)
-        self.level[ids] = np.clip(level, 0, top)
 
     def reset_idx(self, ids: np.ndarray, episode_end: bool = True) -> None:
         """Start new episodes; the curriculum moves rows only at real episode ends (a fall or
@@ -203,37 +176,31 @@ class BatchEnv(VecEnv):
             return
         n = len(ids)
         u = self._draw(ids, 11)
-        if episode_end:
-            self._update_levels(ids, u[:, 0])
-        if self.ground is not None:
-            if not self.curriculum:
-                self.level[ids] = (u[:, 1] * len(self.ground.levels)).astype(int)
-            self.col[ids] = (u[:, 2] * self.ground.columns).astype(int)
-            xy = self.ground.tile_centre(self.level[ids], self.col[ids])
-            xy = xy + 2.0 * u[:, 3:5] - 1.0
-            ground_z = self.ground.height_at(xy)
-        else:
-            xy, ground_z = np.zeros((n, 2)), np.zeros(n)
-        self.batch.reset(ids, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        steps = self.episode_length_buf.numpy()
+        if episode_end and self.rows.moves:
+            walked = np.linalg.norm(self.qpos[ids, :2] - self.spawn_xy[ids], axis=1)
+            expected = np.linalg.norm(self.commands.cmd[ids, :2], axis=1) * (steps[ids] * self.dt)
+            self.rows.promote(ids, u[:, 0], walked, expected)
+        xy, ground_z = self.rows.spawn(ids, u[:, 1:5])
+        self.backend.reset(ids)
         yaw = np.pi * (2.0 * u[:, 5] - 1.0)
         qpos = np.zeros((n, self.qpos.shape[1]))
         qpos[:, :2] = xy
         qpos[:, 2] = ground_z + self.standing_height[ids] + 0.02
         qpos[:, 3], qpos[:, 6] = np.cos(yaw / 2), np.sin(yaw / 2)
-        qpos[:, 7:] = self.default_q[ids]
+        qpos[:, self.q_slice] = self.default_q[ids]
         self.qpos[ids] = qpos
         self.qvel[ids] = 0.0
         self.ctrl[ids] = 0.0
-        self.batch.forward(ids)
+        self.backend.forward(ids)
         self.spawn_xy[ids] = xy
         self.episode_length_buf[ids] = 0
-        self._set_commands(ids, u[:, 7:11])
-        self.phase[ids] = (gait.TROT_OFFSETS + 2 * np.pi * u[:, 6:7]) % (2 * np.pi)
+        self.commands.draw(ids, u[:, 7:11], steps)
+        self.phase[ids] = (self.phase_offsets + 2 * np.pi * u[:, 6:7]) % (2 * np.pi)
         self.frequency[ids] = gait.BASE_FREQUENCY_HZ
         self.actions[ids] = 0.0
-        self.targets[ids] = self.stance[ids].reshape(n, 1, 12)
+        self.targets[ids] = self.stance[ids].reshape(n, 1, -1)
         self.q_des[ids] = self.default_q[ids]
-        self._warnings[ids] = self.batch.warning[ids][:, _BAD_WARNINGS, 1]
 
     def reset(self) -> TensorDict:
         self.reset_idx(np.arange(self.num_envs), episode_end=False)
@@ -242,93 +209,67 @@ class BatchEnv(VecEnv):
     # --- stepping --------------------------------------------------------------------
 
     def _joint_targets(self, a: np.ndarray) -> np.ndarray:
-        n = self.num_envs
+        n, legs = self.num_envs, len(self.robot.legs)
         self.frequency = np.clip(
-            gait.BASE_FREQUENCY_HZ + gait.FREQUENCY_SCALE_HZ * a[:, :4], 0.0, 4.0
+            gait.BASE_FREQUENCY_HZ + gait.FREQUENCY_SCALE_HZ * a[:, :legs], 0.0, 4.0
         )
         self.phase = gait.advance(self.phase, self.frequency, self.dt)
         lift, self.swing = gait.foot_path(self.phase, self.clearance)
         target = self.stance.copy()
         target[..., 2] += lift
-        target += gait.RESIDUAL_SCALE_M * a[:, 4:].reshape(n, 4, 3)
-        self.foot_target = target.reshape(n, 12)
-        return self.legs.inverse(target).reshape(n, 12)
-
-    def _physics(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Substeps of PD control under the torque-speed envelope; mean torque, speed, power."""
-        torque, saturation, speed = self.limits[:, 0], self.limits[:, 1], self.limits[:, 2]
-        tau_sum = np.zeros((self.num_envs, 12))
-        qd_sum = np.zeros_like(tau_sum)
-        power_sum = np.zeros_like(tau_sum)
-        failed = np.zeros(self.num_envs, dtype=bool)
-        for sub in range(self.substeps):
-            q, qd = self.qpos[:, 7:], self.qvel[:, 6:]
-            tau = self.kp * (self.q_des - q) - self.kd * qd
-            # DC motor envelope (as IsaacLab's DCMotor): less torque the faster it turns
-            top = np.clip(saturation * (1.0 - qd / speed), 0.0, torque)
-            bottom = np.clip(saturation * (-1.0 - qd / speed), -torque, 0.0)
-            tau = np.clip(tau, bottom, top)
-            self.ctrl[:] = tau
-            if self.control_log is not None:  # the benchmark replays these torques
-                self.control_log[self.control_log_at + sub] = tau
-            tau_sum += tau
-            qd_sum += qd
-            power_sum += np.maximum(tau * qd, 0.0)
-            try:
-                self.batch.step()
-            except mujoco.batch.SimulationError as exc:
-                failed[exc.ids] = True
-        if self.control_log is not None:
-            self.control_log_at += self.substeps
-        k = 1.0 / self.substeps
-        return tau_sum * k, qd_sum * k, power_sum * k, failed
+        target += gait.RESIDUAL_SCALE_M * a[:, legs:].reshape(n, legs, 3)
+        self.foot_target = target.reshape(n, -1)
+        return self.geometry.inverse(target).reshape(n, -1)
 
     def step(self, actions: torch.Tensor):
         a = np.asarray(actions.detach().cpu().numpy(), dtype=float).clip(-10.0, 10.0)
         prev_q_des = self.q_des
         self.q_des = self._joint_targets(a)
-        tau, qd, power, failed = self._physics()
+        tau, qd, power, failed = motors.pd_substeps(
+            self.backend,
+            self.q_des,
+            self.kp,
+            self.kd,
+            self.limits,
+            self.substeps,
+            self.q_slice,
+            self.qd_slice,
+            self.control_log,
+        )
         self.tau = tau
         self.episode_length_buf += 1
+        diverged = failed | self.backend.diverged()
 
-        warnings = self.batch.warning[:, _BAD_WARNINGS, 1]
-        diverged = (
-            failed
-            | (warnings > self._warnings).any(axis=1)
-            | ~np.isfinite(self.qpos).all(axis=1)
-            | ~np.isfinite(self.qvel).all(axis=1)
+        state = robot_state(self)
+        cmd = self.commands.cmd
+        terms = rewards.reward_terms(
+            cmd, state, self.swing, self.foot_target, self.targets, self.q_des, prev_q_des, tau
         )
-        self._warnings = warnings
-
-        state = self._state()
-        terms = self._reward_terms(state, tau, prev_q_des)
         reward = rewards.total(terms)
-        fell = (
-            state["base_contact"]
-            | (state["gravity_b"][:, 2] > -0.5)
-            | (state["height"] < 0.4 * self.standing_height)
-        ) & ~diverged
-        time_out = (self.episode_length_buf.numpy() >= self.max_episode_length) | diverged
+        steps = self.episode_length_buf.numpy()
+        fell = terminations.fell(state, self.standing_height, diverged)
+        time_out = terminations.timed_out(steps, self.max_episode_length, diverged)
         done = fell | time_out
         reward = np.where(diverged, 0.0, reward)
-        self.signals = self._signals(state, tau, qd, power, diverged)
+        self.signals = objective_signals(
+            state, tau, qd, power, self.total_mass, diverged, fell.copy()
+        )
 
         self.actions[:, 1] = self.actions[:, 0]
         self.actions[:, 0] = a
         self.targets[:, 1] = self.targets[:, 0]
         self.targets[:, 0] = self.foot_target
 
-        # commands are resampled on average every `resample_s` within an episode
-        due = np.flatnonzero(self.episode_length_buf.numpy() >= self.resample_at)
+        due = self.commands.due(steps)
         if len(due):
-            self._set_commands(due, self._draw(due, 4))
+            self.commands.draw(due, self._draw(due, 4), steps)
 
         self.diverged_total += int(diverged.sum())
         episode_stats = {"fall_rate": fell[done].mean() if done.any() else 0.0}
         reset_ids = np.flatnonzero(done)
         self.reset_idx(reset_ids)
         if len(reset_ids):  # only the reset environments' state changed
-            fresh = self._state(reset_ids)
+            fresh = robot_state(self, reset_ids)
             for key, value in fresh.items():
                 state[key][reset_ids] = value
         obs = self.get_observations(state)
@@ -351,87 +292,14 @@ class BatchEnv(VecEnv):
             extras,
         )
 
-    # --- state, reward, signals, observations ---------------------------------------
-
-    def _state(self, rows=slice(None)) -> dict[str, np.ndarray]:
-        """Base velocities, gravity, feet and contacts of the environments ``rows``."""
-        qpos, qvel, sensors = self.qpos[rows], self.qvel[rows], self.sensordata[rows]
-        quat = qpos[:, 3:7]
-        v_b = quat_rotate_inverse(quat, qvel[:, 0:3])
-        w_b = qvel[:, 3:6].copy()  # the free joint's angular velocity is in the body frame
-        gravity_b = quat_rotate_inverse(quat, np.tile([0.0, 0.0, -1.0], (len(quat), 1)))
-        base_ground = self.ground.height_at(qpos[:, :2]) if self.ground else 0.0
-        cmd = self.cmd[rows]
-        return {
-            "v_b": v_b,
-            "w_b": w_b,
-            "gravity_b": gravity_b,
-            "feet": self.xpos[rows][:, self.foot_body],  # (n, 4, 3)
-            "foot_contact": sensors[:, self.foot_sensor] > 0,
-            "other_contact": sensors[:, self.other_sensor] > 0,
-            "base_contact": sensors[:, self.base_sensor] > 0,
-            "height": qpos[:, 2] - base_ground,
-            "vel_error": np.linalg.norm(cmd[:, :2] - v_b[:, :2], axis=1),
-            "yaw_error": np.abs(cmd[:, 2] - w_b[:, 2]),
-        }
-
-    def _reward_terms(self, s, tau, prev_q_des) -> dict[str, np.ndarray]:
-        return {
-            "r_v": rewards.linear_tracking(self.cmd[:, :2], s["v_b"][:, :2]),
-            "r_w": rewards.yaw_tracking(self.cmd[:, 2], s["w_b"][:, 2]),
-            "r_vstab": rewards.vertical_stability(s["v_b"][:, 2]),
-            "r_wstab": rewards.roll_pitch_stability(s["w_b"][:, :2]),
-            "r_fm": rewards.foot_clearance(self.swing, s["foot_contact"]),
-            "r_bc": rewards.body_contacts(s["other_contact"]),
-            "r_ts": rewards.target_smoothness(
-                self.foot_target, self.targets[:, 0], self.targets[:, 1]
-            ),
-            "r_ms": rewards.command_smoothness(self.q_des, prev_q_des),
-            "r_tau": rewards.torque_magnitude(tau),
-        }
-
-    def _signals(self, s, tau, qd, power, diverged) -> dict[str, np.ndarray]:
-        """Per-step signals the objectives read (see ``legforge.plugins.objectives``)."""
-        return {
-            "vel_error_mps": s["vel_error"],
-            "yaw_rate_error_rad_s": s["yaw_error"],
-            "joint_torque_nm": tau,
-            "joint_speed_rad_s": qd,
-            "mech_power_w": power.sum(axis=1),
-            "base_speed_mps": np.linalg.norm(s["v_b"][:, :2], axis=1),
-            "total_mass_kg": self.total_mass,
-            "diverged": diverged,
-        }
-
     def get_observations(self, state: dict | None = None) -> TensorDict:
-        s = self._state() if state is None else state
-        n = self.num_envs
-        feet = s["feet"]
-        scan_xy = feet[:, :, None, :2] + SCAN_XY  # (n, 4, 9, 2)
-        ground = (
-            self.ground.height_at(scan_xy)
-            if self.ground is not None
-            else np.zeros(scan_xy.shape[:-1])
-        )
-        scan = (feet[:, :, None, 2] - ground - self.foot_radius).reshape(n, -1)
-        obs = np.concatenate(
-            [
-                self.cmd,
-                s["v_b"],
-                s["w_b"],
-                s["gravity_b"],
-                self.qpos[:, 7:] - self.default_q,
-                0.05 * self.qvel[:, 6:],
-                np.sin(self.phase),
-                np.cos(self.phase),
-                self.frequency - gait.BASE_FREQUENCY_HZ,
-                self.actions.reshape(n, -1),
-                s["foot_contact"],
-                s["other_contact"],
-                np.clip(scan, -1.0, 1.0),
-                self.design_unit,
-            ],
-            axis=1,
-        ).astype(np.float32)
-        policy = torch.from_numpy(obs)
-        return TensorDict({"policy": policy}, batch_size=[n], device=self.device)
+        s = robot_state(self) if state is None else state
+        policy = torch.from_numpy(observations.observe(self, s))
+        return TensorDict({"policy": policy}, batch_size=[self.num_envs], device=self.device)
+
+
+def _per_env(values, joints: int):
+    """One gain for all environments where every design has the same, else ``(n, joints)``."""
+    if all(np.array_equal(v, values[0]) for v in values):
+        return values[0]
+    return np.stack([np.broadcast_to(np.asarray(v, float), (joints,)) for v in values])

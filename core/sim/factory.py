@@ -16,7 +16,6 @@ import numpy as np
 
 from legforge.api import DesignParameter, Robot
 from legforge.api.errors import UserError
-from legforge.plugins.robots.quadruped import LEGS
 from legforge.sim.terrain_field import TerrainField
 
 
@@ -71,21 +70,26 @@ class ModelFactory:
         return np.array([d.to_unit(v) for d, v in zip(self.dims, design, strict=True)])
 
     def spec(self, design, foot_friction: float = 1.0) -> mujoco.MjSpec:
-        design = self.check(design)
+        """The design's spec: the robot edited by each design parameter, sensors, ground."""
+        return self._spec(self.check(design), foot_friction)
+
+    def _spec(self, design: np.ndarray, foot_friction: float) -> mujoco.MjSpec:
         spec = self.robot.build_spec()
         for dim, value in zip(self.dims, design, strict=True):
             dim.param.apply(spec, self.robot, float(value))
-        for leg in LEGS:
-            spec.geom(f"{leg}_foot").friction = [foot_friction, 0.005, 0.0001]
+        for leg in self.robot.legs:
+            spec.geom(leg.foot_geom).friction = [foot_friction, 0.005, 0.0001]
+        add_contact_sensors(spec, self.robot)
         if self.ground is not None:
-            self.ground.add_to(spec)
+            self.ground.add_to(spec, self.robot.ground_conaffinity)
         return spec
 
-    def model(self, design, foot_friction: float = 1.0) -> mujoco.MjModel:
+    def model(self, design: np.ndarray, foot_friction: float = 1.0) -> mujoco.MjModel:
+        """The compiled model of a checked design (``check``), cached."""
         key = (tuple(np.round(np.asarray(design, float), 12)), round(foot_friction, 9))
         model = self._cache.get(key)
         if model is None:
-            model = self.spec(design, foot_friction).compile()
+            model = self._spec(design, foot_friction).compile()
             self._cache[key] = model
             if len(self._cache) > self.cache_size:
                 self._cache.popitem(last=False)
@@ -94,38 +98,57 @@ class ModelFactory:
         return model
 
 
-def describe(model: mujoco.MjModel, standing_height_m: float | None = None) -> dict:
+def contact_sensor(body: str) -> str:
+    """The name of the contact sensor legforge adds for ``body``."""
+    return f"legforge_contact_{body}"
+
+
+def add_contact_sensors(spec: mujoco.MjSpec, robot: Robot) -> None:
+    """One ground-contact sensor per foot, per ``robot.contact_bodies()`` body and the base."""
+    bodies = [leg.foot_body for leg in robot.legs] + robot.contact_bodies() + [robot.base_body]
+    for body in bodies:
+        spec.add_sensor(
+            name=contact_sensor(body),
+            type=mujoco.mjtSensor.mjSENS_CONTACT,
+            objtype=mujoco.mjtObj.mjOBJ_BODY,
+            objname=body,
+            intprm=[1, 0, 1],
+        )
+
+
+def describe(model: mujoco.MjModel, robot: Robot, standing_height_m: float | None = None) -> dict:
     """A built design as a user checks it: masses, link lengths, joint limits."""
 
     def body(name):
         return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
 
     legs = {}
-    for leg in LEGS:
-        shank, foot = body(f"{leg}_SHANK"), body(f"{leg}_FOOT")
-        legs[leg] = {
+    for leg in robot.legs:
+        thigh, shank, foot = body(leg.thigh_body), body(leg.shank_body), body(leg.foot_body)
+        legs[leg.name] = {
             "thigh_length_m": float(np.linalg.norm(model.body_pos[shank])),
             "shank_length_m": float(np.linalg.norm(model.body_pos[foot])),
-            "hip_mass_kg": float(model.body_mass[body(f"{leg}_HIP")]),
-            "thigh_mass_kg": float(model.body_mass[body(f"{leg}_THIGH")]),
+            "hip_mass_kg": float(model.body_mass[model.body_parentid[thigh]]),
+            "thigh_mass_kg": float(model.body_mass[thigh]),
             "shank_mass_kg": float(model.body_mass[shank]),
             "foot_mass_kg": float(model.body_mass[foot]),
         }
     joints = {}
+    limits = robot.motor_limits(model)  # (3, joints)
     for i in range(model.nu):
         joint_id = model.actuator_trnid[i, 0]
         name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, joint_id)
-        torque, saturation, speed, gear = model.actuator_user[i, :4]
         joints[name] = {
-            "torque_limit_nm": float(torque),
-            "saturation_torque_nm": float(saturation),
-            "speed_limit_rad_s": float(speed),
-            "gear": float(gear),
+            "torque_limit_nm": float(limits[0, i]),
+            "saturation_torque_nm": float(limits[1, i]),
+            "speed_limit_rad_s": float(limits[2, i]),
+            # the built-in robots keep the drive's gear as the fourth actuator user value
+            "gear": float(model.actuator_user[i, 3]) if model.nuser_actuator > 3 else 1.0,
             "armature": float(model.dof_armature[model.jnt_dofadr[joint_id]]),
         }
     out = {
         "total_mass_kg": float(model.body_mass.sum()),
-        "base_mass_kg": float(model.body_mass[body("base")]),
+        "base_mass_kg": float(model.body_mass[body(robot.base_body)]),
         "legs": legs,
         "joints": joints,
     }

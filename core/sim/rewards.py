@@ -37,7 +37,7 @@ def roll_pitch_stability(w_xy):
 
 
 def foot_clearance(swing, foot_in_contact):
-    """Share of the swing feet that clear the ground, ``swing`` and contacts ``(n, 4)``."""
+    """Share of the swing feet that clear the ground, ``swing`` and contacts ``(n, legs)``."""
     n_swing = swing.sum(axis=-1)
     clear = (swing & ~foot_in_contact).sum(axis=-1)
     return np.where(n_swing > 0, clear / np.maximum(n_swing, 1), 0.0)
@@ -49,7 +49,7 @@ def body_contacts(other_contacts):
 
 
 def target_smoothness(f_t, f_t1, f_t2):
-    """``|f_t - 2 f_(t-1) + f_(t-2)|`` over all foot targets ``(n, 12)``."""
+    """``|f_t - 2 f_(t-1) + f_(t-2)|`` over all foot targets ``(n, 3 legs)``."""
     return np.linalg.norm(f_t - 2 * f_t1 + f_t2, axis=-1)
 
 
@@ -63,3 +63,18 @@ def torque_magnitude(tau):
 
 def total(terms: dict[str, np.ndarray]) -> np.ndarray:
     return sum(WEIGHTS[name] * value for name, value in terms.items())
+
+
+def reward_terms(cmd, state, swing, foot_target, targets, q_des, prev_q_des, tau) -> dict:
+    """Every term of one control step; ``targets (n, 2, joints)``: foot targets at t-1, t-2."""
+    return {
+        "r_v": linear_tracking(cmd[:, :2], state["v_b"][:, :2]),
+        "r_w": yaw_tracking(cmd[:, 2], state["w_b"][:, 2]),
+        "r_vstab": vertical_stability(state["v_b"][:, 2]),
+        "r_wstab": roll_pitch_stability(state["w_b"][:, :2]),
+        "r_fm": foot_clearance(swing, state["foot_contact"]),
+        "r_bc": body_contacts(state["other_contact"]),
+        "r_ts": target_smoothness(foot_target, targets[:, 0], targets[:, 1]),
+        "r_ms": command_smoothness(q_des, prev_q_des),
+        "r_tau": torque_magnitude(tau),
+    }

@@ -12,7 +12,6 @@ import mujoco
 import numpy as np
 
 from legforge.api import Terrain
-from legforge.plugins.robots.quadruped import GROUND_CONAFFINITY
 
 
 class TerrainField:
@@ -32,12 +31,8 @@ class TerrainField:
         self.tile_m, self.cell_m, self.border_m = tile_m, cell_m, border_m
         # a whole number of columns per terrain, so that each gets the same share
         self.columns = len(terrains) * max(1, -(-columns // len(terrains)))
-        self.flat = all(t.name == "flat" for t in terrains)
         rows, cols = len(self.levels), self.columns
         self.size_m = (cols * tile_m + 2 * border_m, rows * tile_m + 2 * border_m)  # x, y
-        if self.flat:
-            self.heights = None
-            return
         per = int(round(tile_m / cell_m))
         edge = int(round(border_m / cell_m))
         field = np.zeros((rows * per + 2 * edge + 1, cols * per + 2 * edge + 1))
@@ -50,7 +45,8 @@ class TerrainField:
                 field[
                     edge + r * per : edge + (r + 1) * per, edge + c * per : edge + (c + 1) * per
                 ] = tile
-        self.heights = field  # (rows along y, cols along x), metres
+        # (rows along y, cols along x), metres; ground without relief is a plane
+        self.heights = field if np.any(field) else None
 
     # --- geometry --------------------------------------------------------------------
 
@@ -78,11 +74,12 @@ class TerrainField:
 
     # --- the spec --------------------------------------------------------------------
 
-    def add_to(self, spec: mujoco.MjSpec) -> None:
-        """Add the ground (a plane, or the heightfield) to a robot's spec."""
+    def add_to(self, spec: mujoco.MjSpec, conaffinity: int) -> None:
+        """Add the ground (a plane, or the heightfield) to a robot's spec; ``conaffinity``:
+        what the robot's geoms collide with (``Robot.ground_conaffinity``)."""
         common = dict(
             contype=0,
-            conaffinity=GROUND_CONAFFINITY,
+            conaffinity=conaffinity,
             condim=3,
             friction=[1.0, 0.005, 0.0001],
             rgba=[0.4, 0.45, 0.5, 1],

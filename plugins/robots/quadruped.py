@@ -11,7 +11,8 @@ Leg conventions (the contract the built-in design parameters edit):
 - link geoms ``{leg}_thigh`` and ``{leg}_shank`` are capsules that carry the link mass
   (the compiler computes the inertia from the shape), the foot ``{leg}_foot`` a sphere;
 - one motor actuator ``{joint}`` per joint, torque in N m; ``actuator.userdata`` holds
-  ``[torque_limit_nm, saturation_nm, speed_limit_rad_s, gear]`` for the DC-motor envelope.
+  ``[torque_limit_nm, saturation_nm, speed_limit_rad_s, gear]`` for the DC-motor envelope
+  (the first three are what ``Robot.motor_limits`` reads by default).
 """
 
 from __future__ import annotations
@@ -21,8 +22,26 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from legforge.api import Leg
+
 LEGS = ("LF", "RF", "LH", "RH")
 JOINT_TYPES = ("HAA", "HFE", "KFE")
+TROT_OFFSETS_RAD = {"LF": 0.0, "RF": np.pi, "LH": np.pi, "RH": 0.0}
+
+# The legs as legforge's robot contract names them: front knees bend back, hind knees forward.
+QUADRUPED_LEGS = tuple(
+    Leg(
+        name=leg,
+        joints=tuple(f"{leg}_{jt}" for jt in JOINT_TYPES),
+        thigh_body=f"{leg}_THIGH",
+        shank_body=f"{leg}_SHANK",
+        foot_body=f"{leg}_FOOT",
+        foot_geom=f"{leg}_foot",
+        knee_sign=-1.0 if leg[1] == "F" else 1.0,
+        phase_offset_rad=TROT_OFFSETS_RAD[leg],
+    )
+    for leg in LEGS
+)
 ACTUATOR_USER = 4  # torque_limit_nm, saturation_nm, speed_limit_rad_s, gear
 
 # Collision filter: robot geoms (type 2) touch only the ground (affinity 2), never each
@@ -121,29 +140,6 @@ def build_quadruped(fig: QuadrupedFigures, name: str) -> mujoco.MjSpec:
     for leg in LEGS:
         for jt in JOINT_TYPES:
             _add_actuator(spec, fig, f"{leg}_{jt}", fig.gears[jt])
-        spec.add_sensor(
-            name=f"{leg}_foot_contact",
-            type=mujoco.mjtSensor.mjSENS_CONTACT,
-            objtype=mujoco.mjtObj.mjOBJ_BODY,
-            objname=f"{leg}_FOOT",
-            intprm=[1, 0, 1],
-        )
-    for leg in LEGS:  # the other bodies, for the collision penalty and falls
-        for part in ("THIGH", "SHANK"):
-            spec.add_sensor(
-                name=f"{leg}_{part.lower()}_contact",
-                type=mujoco.mjtSensor.mjSENS_CONTACT,
-                objtype=mujoco.mjtObj.mjOBJ_BODY,
-                objname=f"{leg}_{part}",
-                intprm=[1, 0, 1],
-            )
-    spec.add_sensor(
-        name="base_contact",
-        type=mujoco.mjtSensor.mjSENS_CONTACT,
-        objtype=mujoco.mjtObj.mjOBJ_BODY,
-        objname="base",
-        intprm=[1, 0, 1],
-    )
     return spec
 
 

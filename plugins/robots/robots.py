@@ -12,6 +12,8 @@ import numpy as np
 
 from legforge.api import DesignDefault, Robot
 from legforge.plugins.robots.quadruped import (
+    GROUND_CONAFFINITY,
+    QUADRUPED_LEGS,
     Motor,
     QuadrupedFigures,
     build_quadruped,
@@ -102,6 +104,8 @@ class QuadrupedRobot(Robot):
     """Base of the built-in quadrupeds: a figures table turned into a spec."""
 
     figures: ClassVar[QuadrupedFigures]
+    legs = QUADRUPED_LEGS
+    ground_conaffinity = GROUND_CONAFFINITY
 
     def build_spec(self):
         return build_quadruped(self.figures, self.name)
@@ -109,8 +113,8 @@ class QuadrupedRobot(Robot):
     def default_joint_pos(self) -> np.ndarray:
         return default_pose(self.figures)
 
-    def pd_gains(self) -> tuple[float, float]:
-        return self.figures.kp_nm_rad, self.figures.kd_nms_rad
+    def pd_gains(self, model) -> tuple[float, float]:
+        return self.figures.kp_nm_rad, self.figures.kd_nms_rad  # the same for every design
 
     @property
     def motor(self) -> Motor:

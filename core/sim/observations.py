@@ -1,0 +1,53 @@
+"""The policy's observation (DESIGN.md, Environment), privileged terms included.
+
+Layout, per environment: command (3), base linear and angular velocity (3 + 3), gravity
+in the base frame (3), joint positions relative to the stance and scaled speeds
+(joints + joints), each leg's phase (sin, cos) and frequency offset (3 x legs), the last
+two actions, foot and other-body contacts, a height scan around each foot (9 x legs),
+the design scaled to [-1, 1].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from legforge.sim import gait
+
+# height scan around each foot: the centre and 8 points on a 10 cm circle (our choice)
+_ANGLES = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+SCAN_XY = np.concatenate([[[0.0, 0.0]], 0.1 * np.stack([np.cos(_ANGLES), np.sin(_ANGLES)], 1)])
+
+
+def height_scan(env, feet: np.ndarray) -> np.ndarray:
+    """Foot sole heights above the ground at the scan points, ``(n, legs * 9)``, clipped to 1 m."""
+    n = len(feet)
+    scan_xy = feet[:, :, None, :2] + SCAN_XY  # (n, legs, 9, 2)
+    ground = (
+        env.ground.height_at(scan_xy) if env.ground is not None else np.zeros(scan_xy.shape[:-1])
+    )
+    scan = (feet[:, :, None, 2] - ground - env.foot_radius).reshape(n, -1)
+    return np.clip(scan, -1.0, 1.0)
+
+
+def observe(env, state: dict) -> np.ndarray:
+    """The observation ``(num_envs, dims)``, float32."""
+    n = env.num_envs
+    return np.concatenate(
+        [
+            env.commands.cmd,
+            state["v_b"],
+            state["w_b"],
+            state["gravity_b"],
+            env.qpos[:, env.q_slice] - env.default_q,
+            0.05 * env.qvel[:, env.qd_slice],
+            np.sin(env.phase),
+            np.cos(env.phase),
+            env.frequency - gait.BASE_FREQUENCY_HZ,
+            env.actions.reshape(n, -1),
+            state["foot_contact"],
+            state["other_contact"],
+            height_scan(env, state["feet"]),
+            env.design_unit,
+        ],
+        axis=1,
+    ).astype(np.float32)

@@ -1,0 +1,35 @@
+"""The robot state the reward, terminations, signals and observations read, per step."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def quat_rotate_inverse(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rotate world vectors ``v (n, 3)`` into the frames of unit quaternions ``q (n, 4)`` wxyz."""
+    w, xyz = q[:, :1], q[:, 1:]
+    t = 2.0 * np.cross(xyz, v)
+    return v - w * t + np.cross(xyz, t)
+
+
+def robot_state(env, rows=slice(None)) -> dict[str, np.ndarray]:
+    """Base velocities, gravity, feet and contacts of ``env``'s environments ``rows``."""
+    qpos, qvel, sensors = env.qpos[rows], env.qvel[rows], env.sensordata[rows]
+    quat = qpos[:, 3:7]
+    v_b = quat_rotate_inverse(quat, qvel[:, 0:3])
+    w_b = qvel[:, 3:6].copy()  # the free joint's angular velocity is in the body frame
+    gravity_b = quat_rotate_inverse(quat, np.tile([0.0, 0.0, -1.0], (len(quat), 1)))
+    base_ground = env.ground.height_at(qpos[:, :2]) if env.ground else 0.0
+    cmd = env.commands.cmd[rows]
+    return {
+        "v_b": v_b,
+        "w_b": w_b,
+        "gravity_b": gravity_b,
+        "feet": env.xpos[rows][:, env.foot_body],  # (n, legs, 3)
+        "foot_contact": sensors[:, env.foot_sensor] > 0,
+        "other_contact": sensors[:, env.other_sensor] > 0,
+        "base_contact": sensors[:, env.base_sensor] > 0,
+        "height": qpos[:, 2] - base_ground,
+        "vel_error": np.linalg.norm(cmd[:, :2] - v_b[:, :2], axis=1),
+        "yaw_error": np.abs(cmd[:, 2] - w_b[:, 2]),
+    }
