@@ -17,6 +17,7 @@ import numpy as np
 import torch
 
 from legforge.api.registry import get_registry
+from legforge.config.overrides import override
 from legforge.config.schema import CommandRanges
 from legforge.sim.builders import robot_dims
 from legforge.sim.env import BatchEnv
@@ -103,8 +104,9 @@ def bench_train(exp, iterations: int = 3, repeats: int = 3, progress=None) -> di
     environment's own steps/s at the same size, and the wall time of one adaptation."""
     import tempfile
 
+    from legforge.config.overrides import with_algorithm
     from legforge.learn.adaptation import Adapter
-    from legforge.learn.training import Trainer
+    from legforge.learn.training import TrainingRun
     from legforge.sim.builders import model_factory
 
     out: dict = {
@@ -114,7 +116,7 @@ def bench_train(exp, iterations: int = 3, repeats: int = 3, progress=None) -> di
     }
     with tempfile.TemporaryDirectory() as tmp:
         for mode in ("naive", "meta"):
-            trainer = Trainer(exp, mode, tmp)
+            trainer = TrainingRun(with_algorithm(exp, mode), tmp)
             trainer.step()  # warm-up
             runs = []
             for _ in range(repeats):
@@ -169,13 +171,8 @@ def bench_optimize(
     from legforge.design.optimization import _evaluator, make_optimizer
     from legforge.runs.folder import RunFolder
 
-    exp = exp.model_copy(
-        update={
-            "optimizer": exp.optimizer.model_copy(
-                update={"population": population, "generations": generations}
-            )
-        }
-    )
+    size = {"population": population, "generations": generations}
+    exp = override(exp, {"optimizer": size}, f"--population {population}")
     evaluator, pol = _evaluator(exp, policy)
     optimizer = make_optimizer(exp)
     a, e = exp.adaptation, exp.evaluation
@@ -256,8 +253,8 @@ def bench_executors(
 
     registry = get_registry()
     setup, pol = _setup(exp, policy)
-    optimizer = exp.optimizer.model_copy(update={"population": population})
-    designs = make_optimizer(exp.model_copy(update={"optimizer": optimizer})).ask()
+    sized = override(exp, {"optimizer": {"population": population}}, f"--population {population}")
+    designs = make_optimizer(sized).ask()
     plans = [("local", 1)] + [(kind, n) for kind in kinds for n in workers]
     rows = []
     for kind, n in plans:

@@ -13,12 +13,13 @@ robot:
 terrain: {type: flat}
 objective: {type: C_v}
 training:
-  mode: meta
+  type: fomaml            # first-order MAML (the paper); --mode naive etc. picks another
   iterations: 1000
   num_envs: 300
   steps_per_env: 50
   checkpoint_every: 5
-  meta: {meta_batch: 5, inner_steps: 1}
+  meta_batch: 5
+  inner_steps: 1
   terrains:
     - {type: flat}
     - {type: hills}

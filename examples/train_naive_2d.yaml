@@ -10,7 +10,7 @@ robot:
 terrain: {type: flat}
 objective: {type: C_v}
 training:
-  mode: naive
+  type: naive
   iterations: 800
   num_envs: 512
   steps_per_env: 50

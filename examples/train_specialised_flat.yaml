@@ -8,7 +8,7 @@ robot:
 terrain: {type: flat}
 objective: {type: C_v}
 training:
-  mode: specialised
+  type: specialised
   iterations: 150
   num_envs: 512
   steps_per_env: 50

@@ -61,7 +61,8 @@ TRAIN = {
         "num_mini_batches": 2,
         "num_learning_epochs": 1,
         "hidden_dims": [16, 16],
-        "meta": {"meta_batch": 2},
+        "type": "fomaml",
+        "meta_batch": 2,
     },
     "adaptation": {"updates": 1, "steps_per_env": 6, "num_envs": 8},
     "evaluation": {"steps": 10},
@@ -78,6 +79,6 @@ def meta_policy(tmp_path_factory):
     path = tmp / "train.yaml"
     path.write_text(yaml.safe_dump(TRAIN))
     exp = load_experiment(path)
-    run_dir, _ = open_run(exp, "meta", path, tmp / "meta", None)
-    train(exp, "meta", run_dir)
+    run_dir, _ = open_run(exp, path, tmp / "meta", None)
+    train(exp, run_dir)
     return run_dir

@@ -8,11 +8,12 @@ import yaml
 
 from legforge.api.errors import UserError
 from legforge.config.loader import load_experiment
+from legforge.config.overrides import with_algorithm
 from legforge.learn.adaptation import Adapter, evaluate_policy
 from legforge.learn.checkpoints import SHIPPED_DIR, load_checkpoint
 from legforge.learn.policy import load_policy
 from legforge.learn.ppo import Learner
-from legforge.learn.training import Trainer, open_run, train
+from legforge.learn.training import TrainingRun, open_run, train
 from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
@@ -33,7 +34,8 @@ TINY = {
         "num_learning_epochs": 2,
         "hidden_dims": [32, 32],
         "checkpoint_every": 1,
-        "meta": {"meta_batch": 2},
+        "type": "fomaml",
+        "meta_batch": 2,
     },
     "adaptation": {"updates": 2, "steps_per_env": 12, "num_envs": 24},
     "seed": 3,
@@ -56,10 +58,10 @@ def tiny(tmp_path):
 @pytest.mark.parametrize("mode", ["specialised", "naive", "meta"])
 def test_each_mode_trains_and_checkpoints(mode, tiny, tmp_path):
     path, exp = tiny()
-    run_dir, _ = open_run(exp, mode, path, tmp_path / "run", None)
-    last = train(exp, mode, run_dir)
+    run_dir, _ = open_run(with_algorithm(exp, mode), path, tmp_path / "run", None)
+    last = train(with_algorithm(exp, mode), run_dir)
     payload = load_checkpoint(last)
-    assert payload["iteration"] == 2 and payload["mode"] == mode
+    assert payload["iteration"] == 2 and payload["algorithm"] == {"meta": "fomaml"}.get(mode, mode)
     assert payload["samples"] > 0
     rows = [json.loads(line) for line in (run_dir / "train.jsonl").read_text().splitlines()]
     assert [r["iteration"] for r in rows] == [1, 2]
@@ -69,8 +71,8 @@ def test_each_mode_trains_and_checkpoints(mode, tiny, tmp_path):
 
 
 def test_meta_update_moves_theta_by_the_post_adaptation_step(tiny, tmp_path):
-    _, exp = tiny(training={"meta": {"meta_batch": 2, "outer_step": 0.5}})
-    trainer = Trainer(exp, "meta", tmp_path)
+    _, exp = tiny(training={"type": "fomaml", "meta_batch": 2, "outer_step": 0.5})
+    trainer = TrainingRun(with_algorithm(exp, "meta"), tmp_path)
     before = trainer.learner.state()
     trainer.step()
     after = trainer.learner.state()
@@ -84,28 +86,32 @@ def test_meta_update_moves_theta_by_the_post_adaptation_step(tiny, tmp_path):
 
 def test_resume_continues_from_the_saved_iteration_with_identical_weights(tiny, tmp_path):
     path, exp = tiny()
-    run_dir, _ = open_run(exp, "naive", path, tmp_path / "run", None)
-    train(exp, "naive", run_dir)
+    run_dir, _ = open_run(with_algorithm(exp, "naive"), path, tmp_path / "run", None)
+    train(with_algorithm(exp, "naive"), run_dir)
     saved = load_checkpoint(run_dir / "checkpoints" / "last.pt")
     path, other = tiny(training={**TINY["training"], "learning_rate": 1e-3})
     with pytest.raises(UserError, match="different experiment"):
-        open_run(other, "naive", path, None, run_dir)
+        open_run(with_algorithm(other, "naive"), path, None, run_dir)
     # the same experiment resumes: weights equal the checkpoint's, iterations continue
     _, same = tiny()
-    run_dir2, payload = open_run(same, "naive", path, None, run_dir)
-    trainer = Trainer(same, "naive", run_dir2, resume=payload)
+    run_dir2, payload = open_run(with_algorithm(same, "naive"), path, None, run_dir)
+    trainer = TrainingRun(with_algorithm(same, "naive"), run_dir2, resume=payload)
     assert trainer.iteration == 2
     for key, value in saved["actor"].items():
         assert torch.equal(trainer.learner.state()["actor"][key], value)
     trainer.step()
     assert trainer.iteration == 3
-    with pytest.raises(UserError, match="mode 'naive', not 'meta'"):
-        open_run(same, "meta", path, None, run_dir)
+    with pytest.raises(UserError, match="trains with 'naive', not 'fomaml'"):
+        open_run(with_algorithm(same, "meta"), path, None, run_dir)
     # a resume may extend the budget; rows logged past the checkpoint are dropped
     log = run_dir / "train.jsonl"
     log.write_text(log.read_text() + json.dumps({"iteration": 3}) + "\n" + '{"iter')
     path, longer = tiny(training={**TINY["training"], "iterations": 3})
-    train(longer, "naive", run_dir, resume=open_run(longer, "naive", path, None, run_dir)[1])
+    train(
+        with_algorithm(longer, "naive"),
+        run_dir,
+        resume=open_run(with_algorithm(longer, "naive"), path, None, run_dir)[1],
+    )
     assert load_checkpoint(run_dir)["iteration"] == 3
     rows = [json.loads(line) for line in log.read_text().splitlines()]
     assert [r["iteration"] for r in rows] == [1, 2, 3] and "mean_reward" in rows[-1]
@@ -131,7 +137,7 @@ def test_cli_resume_after_training_finishes_the_plan(tiny, tmp_path):
     saved = yaml.safe_load((tmp_path / "y" / "config.yaml").read_text())["training"]
     assert saved["init_policy"] == str(run) and saved["iterations"] == 1
     r = run_cli("train", path, "--mode", "specialised", "--out", run)
-    assert r.returncode == 2 and "already holds a training run" in r.stderr
+    assert r.returncode == 2 and "already holds a run" in r.stderr
 
 
 def test_adaptation_improves_a_mismatched_design(tiny, tmp_path):
@@ -154,7 +160,7 @@ def test_adaptation_improves_a_mismatched_design(tiny, tmp_path):
         },
         adaptation={"updates": 6, "steps_per_env": 24, "num_envs": 64},
     )
-    trainer = Trainer(exp, "specialised", tmp_path)
+    trainer = TrainingRun(with_algorithm(exp, "specialised"), tmp_path)
     for _ in range(6):
         trainer.step()
     weights = trainer.learner.state()
@@ -177,8 +183,8 @@ def test_adaptation_improves_a_mismatched_design(tiny, tmp_path):
 
 def test_evaluate_cli_json_and_bad_checkpoints(tiny, tmp_path):
     path, exp = tiny()
-    run_dir, _ = open_run(exp, "specialised", path, tmp_path / "run", None)
-    train(exp, "specialised", run_dir)
+    run_dir, _ = open_run(with_algorithm(exp, "specialised"), path, tmp_path / "run", None)
+    train(with_algorithm(exp, "specialised"), run_dir)
     r = run_cli(
         "evaluate",
         "--policy",
@@ -213,8 +219,8 @@ def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
     runs = {}
     for mode in ("naive", "meta", "specialised"):
         path, exp = tiny(training={**TINY["training"], "iterations": 1})
-        runs[mode], _ = open_run(exp, mode, path, tmp_path / mode, None)
-        train(exp, mode, runs[mode])
+        runs[mode], _ = open_run(with_algorithm(exp, mode), path, tmp_path / mode, None)
+        train(with_algorithm(exp, mode), runs[mode])
     path, exp = tiny(
         adaptation={"updates": 1, "steps_per_env": 8, "num_envs": 12},
         compare={
@@ -296,12 +302,12 @@ def test_every_policy_an_example_names_ships_and_fits_it(path):
 
 def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
     path, exp = tiny(training={"iterations": 1})
-    run_dir, _ = open_run(exp, "specialised", path, tmp_path / "flat", None)
-    first = load_checkpoint(train(exp, "specialised", run_dir))
+    run_dir, _ = open_run(with_algorithm(exp, "specialised"), path, tmp_path / "flat", None)
+    first = load_checkpoint(train(with_algorithm(exp, "specialised"), run_dir))
 
     mixed = {"terrains": [{"type": "flat"}, {"type": "hills"}, {"type": "steps"}]}
     _, exp = tiny(training={**mixed, "init_policy": str(run_dir)})
-    trainer = Trainer(exp, "specialised", tmp_path / "mixed")
+    trainer = TrainingRun(with_algorithm(exp, "specialised"), tmp_path / "mixed")
     assert [t.name for t in trainer.factory.ground.terrains] == ["flat", "hills", "steps"]
     assert trainer.factory.ground.columns % 3 == 0 and trainer.env.curriculum
     for key, value in first["actor"].items():  # the weights it starts from
@@ -309,14 +315,14 @@ def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
 
     _, other = tiny(training={"hidden_dims": [16], "init_policy": str(run_dir)})
     with pytest.raises(UserError, match="init_policy"):
-        Trainer(other, "specialised", tmp_path / "other")
+        TrainingRun(with_algorithm(other, "specialised"), tmp_path / "other")
 
     # a 2-D policy starts a run over other design dimensions: shared inputs keep their
     # weights (in the new order), a new dimension's input starts at zero
     dims = ["knee_gear_ratio", "shank_length_scale", "thigh_length_scale"]
     robot = {"type": "custom_quadruped", "design": [{"type": d} for d in dims]}
     _, wider = tiny(robot=robot, training={"init_policy": str(run_dir)})
-    trainer = Trainer(wider, "specialised", tmp_path / "wider")
+    trainer = TrainingRun(with_algorithm(wider, "specialised"), tmp_path / "wider")
     for part, net in (("actor", trainer.learner.alg.actor), ("critic", trainer.learner.alg.critic)):
         w0, w = first[part]["mlp.0.weight"], net.state_dict()["mlp.0.weight"]
         base = w0.shape[1] - 2  # thigh, shank last
@@ -333,11 +339,11 @@ def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
 
 def test_resume_keeps_each_robots_curriculum_row(tiny, tmp_path):
     _, exp = tiny(training={"terrains": [{"type": "hills"}, {"type": "steps"}]})
-    trainer = Trainer(exp, "specialised", tmp_path / "run")
+    trainer = TrainingRun(with_algorithm(exp, "specialised"), tmp_path / "run")
     rows = np.arange(trainer.env.num_envs) % len(trainer.factory.ground.levels)
     trainer.env.level[:] = rows
     payload = trainer.payload()
-    resumed = Trainer(exp, "specialised", tmp_path / "run", resume=payload)
+    resumed = TrainingRun(with_algorithm(exp, "specialised"), tmp_path / "run", resume=payload)
     assert np.array_equal(resumed.env.level, rows)
     centre_y = resumed.factory.ground.tile_centre(rows, np.zeros_like(rows))[:, 1]
     assert np.all(np.abs(resumed.env.qpos[:, 1] - centre_y) <= 1.0 + 1e-9)  # on its row
@@ -345,10 +351,10 @@ def test_resume_keeps_each_robots_curriculum_row(tiny, tmp_path):
 
 def test_cut_episodes_do_not_move_the_curriculum_and_meta_draws_rows(tiny, tmp_path):
     _, exp = tiny(training={"terrains": [{"type": "hills"}]})
-    env = Trainer(exp, "specialised", tmp_path / "spec").env
+    env = TrainingRun(with_algorithm(exp, "specialised"), tmp_path / "spec").env
     env.level[:] = 4
     env.set_designs(env.designs)  # a reset that cuts every episode short
     env.reset()
     assert np.all(env.level == 4)
-    meta = Trainer(exp, "meta", tmp_path / "meta").env
+    meta = TrainingRun(with_algorithm(exp, "meta"), tmp_path / "meta").env
     assert not meta.curriculum and len(np.unique(meta.level)) > 3  # uniform over rows

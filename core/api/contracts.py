@@ -38,6 +38,9 @@ class Terrain(Plugin):
     Config: ClassVar[type[PluginConfig]] = TerrainConfig
     presets: ClassVar[dict[str, float]] = {"easy": 0.2, "mid": 0.5, "hard": 0.9}
     """Preset name -> difficulty."""
+    has_relief: ClassVar[bool] = True
+    """False for a terrain that is flat at every difficulty: a training only on such
+    terrains has no curriculum (its rows would all be the same)."""
 
     @property
     def difficulty(self) -> float:

@@ -49,3 +49,8 @@ def register_optimizers(register):
 @hookspec
 def register_executors(register):
     """Register executor classes (subclasses of ``legforge.api.Executor``)."""
+
+
+@hookspec
+def register_trainers(register):
+    """Register training algorithms (subclasses of ``legforge.api.TrainingAlgorithm``)."""

@@ -101,7 +101,8 @@ def describe(
     """The built design as a user checks it: masses, link lengths, joint limits."""
     import numpy as np
 
-    from legforge.sim.builders import parse_sets, robot_dims
+    from legforge.config.overrides import parse_sets
+    from legforge.sim.builders import robot_dims
     from legforge.sim.factory import ModelFactory
     from legforge.sim.factory import describe as describe_model
     from legforge.sim.gait import LegGeometry

@@ -27,11 +27,11 @@ def _print_summary(summary: dict, run_dir: Path) -> None:
 
 def _optimize(file: Path, policy, out, resume) -> tuple[Path, dict]:
     from legforge.cli.live import OptimizeView
-    from legforge.design.optimization import default_run_dir
     from legforge.design.optimization import optimize as run_optimize
+    from legforge.runs.folder import RunFolder
 
     exp = experiment_file(file)
-    run_dir = Path(resume) if resume else (out or default_run_dir(exp, file, "optimize"))
+    run_dir = Path(resume) if resume else RunFolder.named(exp.output, file, "optimize", out).path
     console.print(f"optimising {exp.robot.type} for {exp.objective.type}; run folder {run_dir}")
     try:
         with OptimizeView(console, exp.design_names, exp.objective.type) as view:
@@ -67,8 +67,8 @@ def costmap(
 ):
     """Score every design of a grid for several objectives in one batch evaluation."""
     from legforge.design.optimization import costmap as run_costmap
-    from legforge.design.optimization import default_run_dir
     from legforge.design.report import report as make_report
+    from legforge.runs.folder import RunFolder
 
     exp = experiment_file(file)
     try:
@@ -76,7 +76,7 @@ def costmap(
         size = (int(nx), int(ny))
     except ValueError:
         fail(UserError(f"--grid {grid}: write NxM, e.g. 12x12."))
-    run_dir = out or default_run_dir(exp, file, "costmap")
+    run_dir = RunFolder.named(exp.output, file, "costmap", out).path
     names = [n.strip() for n in objectives.split(",") if n.strip()]
     try:
         from legforge.api.registry import get_registry

@@ -10,13 +10,16 @@ from rich.table import Table
 
 from legforge.api.errors import UserError
 from legforge.cli import app, console, experiment_file, fail
-from legforge.config.schema import with_nominal
 
 
 @app.command()
 def train(
     file: Path = typer.Argument(..., help="Experiment YAML file."),
-    mode: str = typer.Option(None, help="specialised, naive or meta (default: the file's)."),
+    mode: str = typer.Option(
+        None,
+        help="Training algorithm: specialised, naive, fomaml (meta is fomaml) or a plugin's "
+        "(default: the file's training.type).",
+    ),
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
     resume: Path = typer.Option(None, help="Continue the run in this folder."),
     iterations: int = typer.Option(None, help="Override training.iterations (e.g. to extend)."),
@@ -27,24 +30,22 @@ def train(
         None, help="Start from this policy (name, checkpoint, run folder): overrides the file's."
     ),
 ):
-    """Train a policy (PPO from rsl-rl; MAML for meta), checkpointing as it goes."""
+    """Train a policy (PPO from rsl-rl; first-order MAML for fomaml), checkpointing as it goes."""
     from legforge.cli.live import TrainingView
+    from legforge.config.overrides import apply_training_options
     from legforge.learn.training import open_run
     from legforge.learn.training import train as run_training
 
     exp = experiment_file(file)
-    mode = mode or exp.training.mode
-    if iterations is not None and iterations < 1:
-        fail(UserError(f"--iterations {iterations}: give a positive number."))
-    changes = {"iterations": iterations, "init_policy": init_policy}
-    changes = {k: v for k, v in changes.items() if v is not None}
-    exp = exp.model_copy(update={"training": exp.training.model_copy(update=changes)})
     try:
-        exp = with_nominal(exp, sets)
-        run_dir, payload = open_run(exp, mode, file, out, resume)
-        console.print(f"training [bold]{mode}[/] policy, run folder {run_dir}")
-        with TrainingView(console, mode) as view:
-            last = run_training(exp, mode, run_dir, resume=payload, progress=view.update)
+        exp = apply_training_options(
+            exp, mode=mode, iterations=iterations, init_policy=init_policy, sets=sets
+        )
+        run_dir, payload = open_run(exp, file, out, resume)
+        algorithm = exp.training.type
+        console.print(f"training [bold]{algorithm}[/] policy, run folder {run_dir}")
+        with TrainingView(console, algorithm) as view:
+            last = run_training(exp, run_dir, resume=payload, progress=view.update)
     except UserError as exc:
         fail(exc)
     console.print(f"done: {last}")
@@ -89,14 +90,11 @@ def compare(
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
 ):
     """Meta vs naive (before and after adaptation) on a grid; meta vs specialised."""
-    import time
-
     from legforge.design.compare import run_compare
+    from legforge.runs.folder import RunFolder
 
     exp = experiment_file(file)
-    out = out or Path(exp.output.dir).expanduser() / (
-        exp.output.name or f"{file.stem}-compare-{time.strftime('%Y%m%d-%H%M%S')}"
-    )
+    out = RunFolder.named(exp.output, file, "compare", out).path
 
     def design(values) -> str:
         return "(" + ", ".join(f"{v:.2f}" for v in values) + ")"
@@ -153,10 +151,11 @@ def render(
     fps: int = typer.Option(25, help="Frames per second."),
 ):
     """Render a short clip of a design walking (offscreen, MuJoCo with EGL)."""
+    from legforge.config.overrides import parse_sets
     from legforge.learn.policy import design_with, load_policy
     from legforge.learn.render import render_gif
     from legforge.runs.folder import RunFolder
-    from legforge.sim.builders import design_dims, parse_sets
+    from legforge.sim.builders import design_dims
 
     try:
         summary = None

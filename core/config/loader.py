@@ -132,6 +132,7 @@ def _kind_of(key: tuple) -> str | None:
         "objective": "objectives",
         "optimizer": "optimizers",
         "executor": "executors",
+        "training": "trainers",
     }.get(key[0] if key else None)
 
 

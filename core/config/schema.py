@@ -30,24 +30,13 @@ class CommandRanges(Section):
     )
 
 
-class MetaConfig(Section):
-    """MAML outer loop (DESIGN.md, Learning)."""
-
-    meta_batch: int = Field(5, ge=1, description="Designs sampled per outer update (M).")
-    inner_steps: int = Field(1, ge=1, description="Inner PPO updates per design.")
-    inner_learning_rate: float = Field(5e-4, gt=0, description="Adam step of the inner updates.")
-    outer_step: float = Field(
-        1.0, gt=0, description="Outer step size beta applied to the aggregated meta-gradient."
-    )
-    first_order: bool = Field(True, description="First-order MAML (the only variant built).")
-
-
 class TrainingConfig(Section):
-    """Policy training (PPO from rsl-rl; hyperparameters of the paper where it gives them)."""
+    """Policy training (PPO from rsl-rl; hyperparameters of the paper where it gives them).
 
-    mode: Literal["specialised", "naive", "meta"] = Field(
-        "meta", description="specialised: one design; naive: PPO over random designs; meta: MAML."
-    )
+    These keys are common to every training algorithm; ``type`` names the algorithm (a
+    ``trainers`` plugin) and its own options sit beside them.
+    """
+
     iterations: int = Field(2000, ge=1, description="PPO updates (outer updates for meta).")
     num_envs: int = Field(1000, ge=1, description="Parallel simulations.")
     steps_per_env: int = Field(50, ge=1, description="Rollout length per update, policy steps.")
@@ -60,7 +49,6 @@ class TrainingConfig(Section):
     num_learning_epochs: int = Field(5, ge=1, description="PPO epochs per update (ours).")
     hidden_dims: list[int] = Field([256, 128, 64], description="MLP hidden sizes (actor, critic).")
     init_noise_std: float = Field(1.0, gt=0, description="Initial action standard deviation.")
-    meta: MetaConfig = Field(default_factory=MetaConfig, description="MAML settings.")
     commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
     checkpoint_every: int = Field(50, ge=1, description="Iterations between checkpoints.")
     init_policy: str | None = Field(
@@ -127,7 +115,6 @@ class ExperimentBase(Section):
     policy: str | None = Field(
         None, description="Policy checkpoint: a shipped policy's short name or a path."
     )
-    training: TrainingConfig = Field(default_factory=TrainingConfig, description="Training.")
     adaptation: AdaptationConfig = Field(
         default_factory=AdaptationConfig, description="Adaptation to a candidate design."
     )
@@ -138,6 +125,14 @@ class ExperimentBase(Section):
     compare: CompareConfig = Field(
         default_factory=CompareConfig, description="Policies for legforge compare."
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _migrate(cls, data: Any) -> Any:
+        """Experiments of legforge before training algorithms were plugins: ``training.mode``
+        (specialised, naive, meta) and ``training.meta`` become ``training.type`` (``meta`` is
+        ``fomaml``) and its options, so that old files, run folders and checkpoints load."""
+        return migrate(data)
 
     @model_validator(mode="before")
     @classmethod
@@ -175,6 +170,25 @@ class ExperimentBase(Section):
     @property
     def design_names(self) -> list[str]:
         return [entry.name for entry in self.robot.design]
+
+
+LEGACY_MODES = {"specialised": "specialised", "naive": "naive", "meta": "fomaml"}
+
+
+def migrate(data: Any) -> Any:
+    """``data`` with a legacy training section (``mode``, ``meta``) in today's form."""
+    training = data.get("training") if isinstance(data, dict) else None
+    if not isinstance(training, dict) or "type" in training:
+        return data
+    if "mode" not in training and "meta" not in training:
+        return data
+    training = dict(training)
+    mode = training.pop("mode", "meta")
+    meta = training.pop("meta", None)
+    training["type"] = LEGACY_MODES.get(mode, mode)
+    if training["type"] == "fomaml" and isinstance(meta, dict):
+        training.update({k: v for k, v in meta.items() if k != "first_order"})
+    return {**data, "training": training}
 
 
 def _section(info, extra: dict[str, Any] | None = None) -> type[BaseModel]:
@@ -225,25 +239,38 @@ def build_experiment_model(registry: Registry) -> type[ExperimentBase]:
                 union,
                 Field(default, validate_default=True, description=f"The {kind[:-1]} section."),
             )
-    terrain = _union(registry, "terrains")
-    if terrain is not None:
-        training = create_model(
-            "TrainingSection",
-            __base__=TrainingConfig,
-            terrains=(
-                list[terrain] | None,
-                Field(
-                    None,
-                    description="Terrains mixed during training, each its own curriculum "
-                    "columns (default: the experiment's terrain).",
-                ),
-            ),
-        )
-        training.__doc__ = TrainingConfig.__doc__
-        fields["training"] = (training, Field(default_factory=training, description="Training."))
+    fields["training"] = _training_field(registry)
     model = create_model("Experiment", __base__=ExperimentBase, **fields)
     model.registry = registry
     return model
+
+
+def _training_field(registry: Registry):
+    """``training``: the common keys and, chosen by ``type``, one training algorithm's own."""
+    common: dict[str, Any] = {
+        name: (field.annotation, field) for name, field in TrainingConfig.model_fields.items()
+    }
+    terrain = _union(registry, "terrains")
+    if terrain is not None:
+        common["terrains"] = (
+            list[terrain] | None,
+            Field(
+                None,
+                description="Terrains mixed during training, each its own curriculum "
+                "columns (default: the experiment's terrain).",
+            ),
+        )
+    union = _union(registry, "trainers", common)
+    if union is None:
+        return (dict | None, Field(None, description="No training algorithm installed."))
+    return (
+        union,
+        Field(
+            {"type": "fomaml"},
+            validate_default=True,
+            description="Training: the algorithm (type) and its settings.",
+        ),
+    )
 
 
 @lru_cache(maxsize=8)
@@ -255,15 +282,4 @@ def experiment_model(registry: Registry | None = None) -> type[ExperimentBase]:
     return _cached_model(registry or get_registry())
 
 
-def with_nominal(exp: ExperimentBase, sets: list[str]) -> ExperimentBase:
-    """``exp`` with the nominal design moved to ``NAME=VALUE`` pairs (checked like --set)."""
-    if not sets:
-        return exp
-    from legforge.sim.builders import parse_sets
-
-    values = parse_sets(sets, exp.robot.design, exp.robot.type)  # entries carry the bounds
-    design = [
-        e.model_copy(update={"nominal": values[e.name]}) if e.name in values else e
-        for e in exp.robot.design
-    ]
-    return exp.model_copy(update={"robot": exp.robot.model_copy(update={"design": design})})
+Experiment = ExperimentBase  # what every function that takes a validated experiment expects

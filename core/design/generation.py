@@ -18,8 +18,9 @@ import torch
 
 from legforge.api.registry import get_registry
 from legforge.config.schema import experiment_model
-from legforge.learn.adaptation import Timing, adapt_together, make_learners
+from legforge.learn.adaptation import adapt_together, make_learners
 from legforge.learn.ppo import resolve_device
+from legforge.learn.rollout import Timing, Transition, rollout
 from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
@@ -120,24 +121,18 @@ class GenerationEvaluator:
         """The adapted policies' mean actions from fresh resets; signals ``(steps, envs, ...)``."""
         env.reseed(seed + 1)
         env.reset()
-        obs = env.get_observations()
         record: dict[str, list] = {}
-        with torch.inference_mode():
-            for _ in range(steps):
-                t0 = time.perf_counter()
-                actions = torch.cat(
-                    [
-                        learner.alg.actor(obs[c * n : (c + 1) * n])
-                        for c, learner in enumerate(learners)
-                    ]
-                )
-                t1 = time.perf_counter()
-                obs, _, _, extras = env.step(actions)
-                timing.sim_s += time.perf_counter() - t1
-                timing.policy_s += t1 - t0
-                for key, value in env.signals.items():
-                    record.setdefault(key, []).append(np.array(value, dtype=np.float32))
-                record.setdefault("fell", []).append(extras["fell"].copy())
+
+        def act(obs):
+            return torch.cat(
+                [learner.alg.actor(obs[c * n : (c + 1) * n]) for c, learner in enumerate(learners)]
+            )
+
+        def observe(t: Transition) -> None:
+            for key, value in env.signals.items():
+                record.setdefault(key, []).append(np.array(value, dtype=np.float32))
+
+        rollout(env, act, steps, observe, timing=timing)
         return {k: np.stack(v) for k, v in record.items()}
 
 

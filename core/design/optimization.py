@@ -41,11 +41,6 @@ def run_config(exp) -> dict:
     return data
 
 
-def default_run_dir(exp, source: Path, kind: str) -> Path:
-    name = exp.output.name or f"{Path(source).stem}-{kind}-{time.strftime('%Y%m%d-%H%M%S')}"
-    return Path(exp.output.dir).expanduser() / name
-
-
 def make_optimizer(exp, registry=None):
     registry = registry or get_registry()
     dims = design_dims(exp, registry)
@@ -115,9 +110,10 @@ def optimize(
         config["policy"] = policy
     if resume and folder.has_run():
         folder.check_config(config)
-    else:  # a new run, or one killed before it recorded its config
+    setup, pol = _setup(exp, policy)  # refuses a policy that does not fit, before any file
+    if not (resume and folder.has_run()):  # a new run, or one killed before its config
         folder.create(config)
-    setup, pol = _setup(exp, policy)
+        folder.start_evaluations()
     optimizer = make_optimizer(exp)
     recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}
     executor = _start(exp, setup)

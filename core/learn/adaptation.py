@@ -11,21 +11,11 @@ seeds.
 
 from __future__ import annotations
 
-import time
-from dataclasses import dataclass
-
 import numpy as np
-import torch
 
-from legforge.learn.ppo import Learner, Stats
+from legforge.learn.ppo import Learner
+from legforge.learn.rollout import Cohort, Stats, Timing, Transition, rollout
 from legforge.sim.env import BatchEnv
-
-
-@dataclass
-class Timing:
-    sim_s: float = 0.0
-    policy_s: float = 0.0
-    update_s: float = 0.0
 
 
 class EnvSlice:
@@ -40,21 +30,6 @@ class EnvSlice:
 
     def get_observations(self):
         return self.env.get_observations()[self.sl]
-
-
-class _rng:
-    """Run a block on candidate ``c``'s own torch random stream."""
-
-    def __init__(self, states, c):
-        self.states, self.c = states, c
-
-    def __enter__(self):
-        self.saved = torch.get_rng_state()
-        torch.set_rng_state(self.states[self.c])
-
-    def __exit__(self, *exc):
-        self.states[self.c] = torch.get_rng_state()
-        torch.set_rng_state(self.saved)
 
 
 def make_learners(
@@ -88,16 +63,13 @@ def adapt_together(
 ) -> list[list[Stats]]:
     """U PPO updates for every learner on its slice; ``Stats`` per learner per update."""
     timing = timing or Timing()
-    rng_states = [torch.Generator().manual_seed(seed).get_state() for _ in learners]
+    cohort = Cohort(env, learners, seed=seed)
     stats = [[] for _ in learners]
     for _ in range(updates):
         before = Timing(timing.sim_s, timing.policy_s, timing.update_s)
-        rollout = _collect(env, learners, rng_states, timing)
-        for c, learner in enumerate(learners):
-            t0 = time.perf_counter()
-            with _rng(rng_states, c):
-                rollout[c].losses = learner.alg.update()
-            timing.update_s += time.perf_counter() - t0
+        rollout = cohort.collect(learners[0].steps, timing)
+        for s, losses in zip(rollout, cohort.update(timing), strict=True):
+            s.losses = losses
         share = 1.0 / len(learners)
         for c, s in enumerate(rollout):
             s.sim_s = (timing.sim_s - before.sim_s) * share
@@ -105,42 +77,6 @@ def adapt_together(
             s.update_s = (timing.update_s - before.update_s) * share
             stats[c].append(s)
     return stats
-
-
-def _collect(env, learners, rng_states, timing) -> list[Stats]:
-    """T steps of stochastic rollouts for every learner, into each one's rsl-rl storage."""
-    n = env.num_envs // len(learners)
-    steps = learners[0].steps
-    obs = env.get_observations()
-    out = [Stats(samples=steps * n) for _ in learners]
-    with torch.inference_mode():
-        for _ in range(steps):
-            t0 = time.perf_counter()
-            actions = []
-            for c, learner in enumerate(learners):
-                with _rng(rng_states, c):
-                    actions.append(learner.alg.act(obs[c * n : (c + 1) * n]))
-            t1 = time.perf_counter()
-            obs, rewards, dones, extras = env.step(torch.cat(actions))
-            t2 = time.perf_counter()
-            vel = env.signals["vel_error_mps"]
-            for c, learner in enumerate(learners):
-                sl = slice(c * n, (c + 1) * n)
-                learner.alg.process_env_step(
-                    obs[sl], rewards[sl], dones[sl], {"time_outs": extras["time_outs"][sl]}
-                )
-                s = out[c]
-                s.mean_reward += float(rewards[sl].mean()) / steps
-                s.vel_error_mps += float(vel[sl].mean()) / steps
-                s.episodes += int(dones[sl].sum())
-                s.falls += int(extras["fell"][sl].sum())
-            timing.policy_s += (t1 - t0) + (time.perf_counter() - t2)
-            timing.sim_s += t2 - t1
-        t0 = time.perf_counter()
-        for c, learner in enumerate(learners):
-            learner.alg.compute_returns(obs[c * n : (c + 1) * n])
-        timing.policy_s += time.perf_counter() - t0
-    return out
 
 
 class Adapter:
@@ -184,20 +120,20 @@ def evaluate_policy(
     n = env.num_envs
     env.reseed(seed)
     env.set_designs(np.tile(np.asarray(design, float), (n, 1)))
-    obs = env.get_observations()
     alive = np.ones(n, dtype=bool)
     fell = np.zeros(n, dtype=bool)
     reward_sum, vel_sum, steps = np.zeros(n), np.zeros(n), np.zeros(n)
-    for _ in range(max_steps):
-        actions = learner.act_deterministic(obs)
-        obs, rewards, dones, extras = env.step(actions)
-        reward_sum += np.where(alive, rewards.numpy(), 0.0)
-        vel_sum += np.where(alive, env.signals["vel_error_mps"], 0.0)
-        steps += alive
-        fell |= alive & extras["fell"]
-        alive &= ~dones.numpy().astype(bool)
-        if not alive.any():
-            break
+
+    def observe(t: Transition) -> bool:
+        nonlocal alive
+        reward_sum[:] += np.where(alive, t.rewards.numpy(), 0.0)
+        vel_sum[:] += np.where(alive, env.signals["vel_error_mps"], 0.0)
+        steps[:] += alive
+        fell[:] |= alive & t.extras["fell"]
+        alive = alive & ~t.dones.numpy().astype(bool)
+        return bool(alive.any())
+
+    rollout(env, learner.alg.actor, max_steps, observe)
     steps = np.maximum(steps, 1)
     return {
         "mean_reward": float((reward_sum / steps).mean()),

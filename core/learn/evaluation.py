@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 from legforge.api.errors import UserError
+from legforge.config.overrides import override, parse_sets, with_terrain
 from legforge.learn.adaptation import Adapter, evaluate_policy
-from legforge.learn.policy import design_with, load_policy, with_terrain
+from legforge.learn.policy import design_with, load_policy
 from legforge.learn.ppo import Learner, resolve_device
-from legforge.sim.builders import model_factory, parse_sets
+from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
 
@@ -36,7 +37,8 @@ def evaluate_command(policy_name, robot, sets, terrain, adapt, episodes, seconds
         **evaluate_policy(learner, env, design, max_steps=max_steps, seed=seed),
     }
     if adapt > 0:
-        adaptation = exp.adaptation.model_copy(update={"updates": adapt})
+        adapted_exp = override(exp, {"adaptation": {"updates": adapt}}, f"--adapt {adapt}")
+        adaptation = adapted_exp.adaptation
         adapter = Adapter(factory, exp.training, adaptation, commands, seed=seed, device=device)
         adapted, stats = adapter.adapt(policy.weights, design)
         learner.load(adapted, optimizer=False)

@@ -8,14 +8,14 @@ import numpy as np
 from pydantic import ValidationError
 
 from legforge.api.errors import UserError
-from legforge.config.schema import experiment_model
+from legforge.config.schema import Experiment, experiment_model
 from legforge.learn.checkpoints import load_checkpoint
 
 
 @dataclass
 class Policy:
     payload: dict
-    experiment: object  # the Experiment the policy was trained with
+    experiment: Experiment  # the experiment the policy was trained with
 
     @property
     def weights(self) -> dict:
@@ -36,23 +36,6 @@ def load_policy(name_or_path) -> Policy:
             f"({exc.error_count()} errors, first: {exc.errors()[0]['msg']})."
         ) from None
     return Policy(payload, exp)
-
-
-def with_terrain(exp, spec: str | None):
-    """The experiment with its terrain replaced by ``NAME[:PRESET]``."""
-    if not spec:
-        return exp
-    name, _, preset = spec.partition(":")
-    data = exp.model_dump(mode="json")
-    data["terrain"] = {"type": name, **({"preset": preset} if preset else {})}
-    try:
-        return experiment_model().model_validate(data)
-    except ValidationError as exc:
-        err = exc.errors()[0]
-        raise UserError(
-            f"--terrain {spec}: {err['msg']}. Write NAME or NAME:PRESET with a preset easy, "
-            f"mid or hard (terrains: {', '.join(sorted(exp.registry.kinds['terrains']))})."
-        ) from None
 
 
 def design_with(dims, values: dict[str, float]) -> np.ndarray:

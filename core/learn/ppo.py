@@ -11,10 +11,11 @@ import contextlib
 import copy
 import io
 import time
-from dataclasses import dataclass, field
 
 import torch
 from rsl_rl.algorithms import PPO
+
+from legforge.learn.rollout import Cohort, Stats, Timing
 
 
 def resolve_device(name: str) -> str:
@@ -64,38 +65,6 @@ def ppo_config(training, steps: int, learning_rate: float | None = None) -> dict
     }
 
 
-@dataclass
-class Stats:
-    """What one rollout (and its update) measured."""
-
-    samples: int = 0
-    mean_reward: float = 0.0
-    vel_error_mps: float = 0.0
-    episodes: int = 0
-    falls: int = 0
-    sim_s: float = 0.0
-    policy_s: float = 0.0
-    update_s: float = 0.0
-    losses: dict = field(default_factory=dict)
-
-    @property
-    def fall_rate(self) -> float:
-        return self.falls / self.episodes if self.episodes else 0.0
-
-    def as_dict(self) -> dict:
-        return {
-            "samples": self.samples,
-            "mean_reward": self.mean_reward,
-            "vel_error_mps": self.vel_error_mps,
-            "fall_rate": self.fall_rate,
-            "episodes": self.episodes,
-            "sim_s": self.sim_s,
-            "policy_s": self.policy_s,
-            "update_s": self.update_s,
-            **{f"loss_{k}": v for k, v in self.losses.items()},
-        }
-
-
 class Learner:
     """An rsl-rl PPO for ``env`` with ``steps``-step rollouts."""
 
@@ -142,30 +111,11 @@ class Learner:
 
     def collect(self) -> Stats:
         """One ``steps``-step rollout with the current policy, into rsl-rl's storage."""
-        stats = Stats()
-        reward_sum = vel_sum = 0.0
-        obs = self.obs
-        with torch.inference_mode():
-            for _ in range(self.steps):
-                t0 = time.perf_counter()
-                actions = self.alg.act(obs)
-                t1 = time.perf_counter()
-                obs, rewards, dones, extras = self.env.step(actions)
-                t2 = time.perf_counter()
-                self.alg.process_env_step(obs, rewards, dones, extras)
-                stats.policy_s += (t1 - t0) + (time.perf_counter() - t2)
-                stats.sim_s += t2 - t1
-                reward_sum += float(rewards.mean())
-                vel_sum += float(self.env.signals["vel_error_mps"].mean())
-                stats.episodes += int(dones.sum())
-                stats.falls += int(extras["fell"].sum())
-            t0 = time.perf_counter()
-            self.alg.compute_returns(obs)
-            stats.policy_s += time.perf_counter() - t0
-        self.obs = obs
-        stats.samples = self.steps * self.env.num_envs
-        stats.mean_reward = reward_sum / self.steps
-        stats.vel_error_mps = vel_sum / self.steps
+        timing = Timing()
+        cohort = Cohort(self.env, [self])
+        stats = cohort.collect(self.steps, timing, obs=self.obs)[0]
+        self.obs = cohort.obs
+        stats.sim_s, stats.policy_s = timing.sim_s, timing.policy_s
         return stats
 
     def update(self, stats: Stats) -> Stats:

@@ -38,6 +38,7 @@ def _frames(policy, design, seconds, command, width, height, fps, seed):
 
     from legforge.config.schema import CommandRanges
     from legforge.learn.ppo import Learner
+    from legforge.learn.rollout import Transition, rollout
     from legforge.sim.builders import model_factory
     from legforge.sim.env import BatchEnv
 
@@ -93,13 +94,14 @@ def _frames(policy, design, seconds, command, width, height, fps, seed):
     camera.distance, camera.elevation, camera.azimuth = 2.8, -15.0, 120.0
     frames = []
     every = max(1, int(round(1.0 / (fps * env.dt))))
-    obs = env.get_observations()
-    for step in range(int(seconds / env.dt)):
-        obs, *_ = env.step(learner.act_deterministic(obs))
-        if step % every == 0:
+
+    def observe(t: Transition) -> None:
+        if t.step % every == 0:
             data.qpos[:] = env.qpos[0]
             mujoco.mj_forward(model, data)
             renderer.update_scene(data, camera)
             frames.append(renderer.render().copy())
+
+    rollout(env, learner.alg.actor, int(seconds / env.dt), observe)
     renderer.close()
     return frames, every * env.dt

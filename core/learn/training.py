@@ -1,13 +1,10 @@
-"""``legforge train``: specialised, naive and meta-trained (first-order MAML) policies.
+"""``legforge train``: one training run, whatever its algorithm (a ``trainers`` plugin).
 
-- specialised: PPO on the nominal design;
-- naive: PPO with each environment's design drawn uniformly from the design space,
-  drawn anew every ``episode`` worth of iterations (so episodes are not cut short);
-- meta: each outer update samples M designs; for each, from theta, take the inner PPO
-  update(s) to theta_i' (a fresh Adam, as adaptation does), collect fresh rollouts with
-  theta_i' and take one more PPO update to theta_i''; theta moves by beta times the mean of
-  (theta_i'' - theta_i'): the post-adaptation PPO step, computed at theta_i', applied to
-  theta (first-order MAML). Normaliser statistics are taken from the last task.
+``TrainingRun`` holds what every algorithm works on: the batched environment over the
+training terrains (a curriculum over their rows unless the algorithm cuts episodes
+short), the rsl-rl PPO learner, the model factory and the run's random streams. It
+starts from random weights, from another policy (``training.init_policy``) or from a
+checkpoint (a resume); ``train`` runs it to its budget, logging and checkpointing.
 """
 
 from __future__ import annotations
@@ -19,16 +16,17 @@ from pathlib import Path
 
 import numpy as np
 import torch
-import yaml
 
 from legforge.api.errors import UserError
-from legforge.learn.adaptation import adapt_together, prepare
+from legforge.api.registry import get_registry
+from legforge.config.schema import Experiment, experiment_model
 from legforge.learn.checkpoints import load_checkpoint, save_checkpoint
-from legforge.learn.ppo import Learner, Stats, parameter_names, resolve_device
+from legforge.learn.ppo import Learner, resolve_device
+from legforge.learn.rollout import Stats
+from legforge.runs.folder import RunFolder
 from legforge.sim.builders import model_factory, training_terrains
 from legforge.sim.env import BatchEnv
 
-MODES = ("specialised", "naive", "meta")
 CURRICULUM_LEVELS = 10
 
 
@@ -48,85 +46,44 @@ def sample_designs(factory, rng: np.random.Generator, n: int) -> np.ndarray:
     return rng.uniform(low, high, (n, len(factory.dims)))
 
 
-def experiment_dict(exp) -> dict:
-    return exp.model_dump(mode="json")
+class TrainingRun:
+    """One training: ``exp.training.type`` names the algorithm that runs its iterations."""
 
-
-class Trainer:
-    def __init__(self, exp, mode: str, run_dir: Path, *, resume: dict | None = None):
-        if mode not in MODES:
-            raise UserError(f"--mode {mode}: choose one of {', '.join(MODES)}.")
-        self.exp, self.mode, self.run_dir = exp, mode, Path(run_dir)
+    def __init__(self, exp: Experiment, run_dir: Path, *, resume: dict | None = None):
+        self.exp, self.run_dir = exp, Path(run_dir)
         t = exp.training
+        registry = get_registry()
+        self.algorithm = registry.create("trainers", t)
         self.device = resolve_device(t.device)
         terrains = training_terrains(exp)
-        levels = 0 if all(s.type == "flat" for s in terrains) else CURRICULUM_LEVELS
+        relief = any(registry.get("terrains", s.type).cls.has_relief for s in terrains)
+        levels = CURRICULUM_LEVELS if relief else 0
         self.factory = model_factory(exp, curriculum_levels=levels, sections=terrains)
         self.rng = np.random.default_rng(exp.seed)
         torch.manual_seed(exp.seed)
-        # meta tasks reset every robot when they change designs, so episodes never reach
-        # their end, where the curriculum moves robots: meta training draws rows uniformly
         self.env = BatchEnv(
             self.factory,
             t.num_envs,
             commands=t.commands,
             seed=exp.seed,
-            curriculum=levels > 0 and mode != "meta",
+            curriculum=levels > 0 and not self.algorithm.cuts_episodes,
         )
         self.learner = Learner(self.env, t, t.steps_per_env, device=self.device)
         self.iteration = 0
         self.samples = 0
-        if mode == "naive":
-            self.env.set_designs(sample_designs(self.factory, self.rng, t.num_envs))
-            self.learner.refresh_obs()
         if resume is not None:
             self._restore(resume)
-        elif t.init_policy is not None:
-            self._initialise(t.init_policy)
+        else:
+            self.algorithm.start(self)
+            if t.init_policy is not None:
+                self._initialise(t.init_policy)
 
-    # --- one iteration per mode -------------------------------------------------------
-
-    def _plain_iteration(self) -> Stats:
-        t = self.exp.training
-        per_episode = max(1, self.env.max_episode_length // t.steps_per_env)
-        if self.mode == "naive" and self.iteration > 0 and self.iteration % per_episode == 0:
-            self.env.set_designs(sample_designs(self.factory, self.rng, t.num_envs))
-            self.learner.refresh_obs()
-        return self.learner.iteration()
-
-    def _meta_iteration(self) -> Stats:
-        t, meta = self.exp.training, self.exp.training.meta
-        learner = self.learner
-        theta = learner.state()
-        names = parameter_names(learner)
-        deltas = {
-            part: {k: torch.zeros_like(theta[part][k]) for k in names[part]}
-            for part in ("actor", "critic")
-        }
-        total = Stats()
-        for design in sample_designs(self.factory, self.rng, meta.meta_batch):
-            self.env.set_designs(np.tile(design, (t.num_envs, 1)))
-            prepare(learner, theta, meta.inner_learning_rate)
-            seed = int(self.rng.integers(2**31))
-            for s in adapt_together(self.env, [learner], meta.inner_steps, seed)[0]:
-                _accumulate(total, s)
-            learner.refresh_obs()
-            adapted = learner.state()
-            learner.set_learning_rate(t.learning_rate)
-            _accumulate(total, learner.iteration())  # post-adaptation rollout and PPO step
-            post = learner.state()
-            for part in ("actor", "critic"):
-                for k in names[part]:
-                    deltas[part][k] += (post[part][k] - adapted[part][k]) / meta.meta_batch
-        new = learner.state()  # normaliser buffers from the last task
-        for part in ("actor", "critic"):
-            for k in names[part]:
-                new[part][k] = theta[part][k] + meta.outer_step * deltas[part][k]
-        learner.load(new, optimizer=False)
-        return _mean(total, parts=meta.meta_batch * (meta.inner_steps + 1))
+    def sample_designs(self, n: int) -> np.ndarray:
+        """``n`` designs drawn uniformly from the design space, ``(n, D)``."""
+        return sample_designs(self.factory, self.rng, n)
 
     def step(self) -> Stats:
-        stats = self._meta_iteration() if self.mode == "meta" else self._plain_iteration()
+        stats = self.algorithm.iteration(self)
         self.iteration += 1
         self.samples += stats.samples
         return stats
@@ -136,13 +93,13 @@ class Trainer:
     def payload(self) -> dict:
         state = self.learner.state()
         return {
-            "mode": self.mode,
+            "algorithm": self.exp.training.type,
             "iteration": self.iteration,
             "samples": self.samples,
             "actor": state["actor"],
             "critic": state["critic"],
             "optimizer": state["optimizer"],
-            "experiment": experiment_dict(self.exp),
+            "experiment": self.exp.model_dump(mode="json"),
             "design_space": [
                 {"name": d.name, "low": d.low, "high": d.high, "nominal": d.nominal}
                 for d in self.factory.dims
@@ -155,10 +112,11 @@ class Trainer:
         }
 
     def save(self) -> Path:
-        ckpt = self.run_dir / "checkpoints"
-        save_checkpoint(ckpt / f"model_{self.iteration}.pt", self.payload())
-        save_checkpoint(ckpt / "last.pt", self.payload())
-        return ckpt / "last.pt"
+        folder = RunFolder(self.run_dir)
+        payload = self.payload()
+        save_checkpoint(folder.checkpoints / f"model_{self.iteration}.pt", payload)
+        save_checkpoint(folder.last_checkpoint, payload)
+        return folder.last_checkpoint
 
     def _initialise(self, policy: str) -> None:
         """Start from another policy's actor and critic (a fresh optimiser)."""
@@ -181,8 +139,7 @@ class Trainer:
         if level is not None and len(level) == self.env.num_envs:
             self.env.level[:] = level.numpy()
         torch.set_rng_state(payload["rng"]["torch"])
-        if self.mode == "naive":
-            self.env.set_designs(sample_designs(self.factory, self.rng, self.env.num_envs))
+        self.algorithm.resumed(self)
         self.env.reset()  # each robot back on its curriculum row
         self.learner.refresh_obs()
 
@@ -219,26 +176,6 @@ def fit_design_inputs(payload: dict, names: list[str]) -> dict:
     return out
 
 
-def _accumulate(total: Stats, s: Stats) -> None:
-    total.samples += s.samples
-    total.mean_reward += s.mean_reward
-    total.vel_error_mps += s.vel_error_mps
-    total.episodes += s.episodes
-    total.falls += s.falls
-    total.sim_s += s.sim_s
-    total.policy_s += s.policy_s
-    total.update_s += s.update_s
-    for k, v in s.losses.items():
-        total.losses[k] = total.losses.get(k, 0.0) + v
-
-
-def _mean(total: Stats, parts: int) -> Stats:
-    total.mean_reward /= parts
-    total.vel_error_mps /= parts
-    total.losses = {k: v / parts for k, v in total.losses.items()}
-    return total
-
-
 # A resumed run may be given a larger budget or another checkpoint interval; everything
 # else must be the experiment it was started with.
 BUDGET_KEYS = ("iterations", "checkpoint_every")
@@ -250,93 +187,88 @@ def _identity(experiment: dict) -> dict:
     return data
 
 
-def open_run(exp, mode: str, source: Path, out: Path | None, resume: Path | None):
+def open_run(
+    exp: Experiment, source: Path, out: Path | None, resume: Path | None
+) -> tuple[Path, dict | None]:
     """The run folder and, when resuming, its last checkpoint (refused if it differs)."""
-    if mode not in MODES:
-        raise UserError(f"--mode {mode}: choose one of {', '.join(MODES)}.")
-    if resume is not None:
-        run_dir = Path(resume).expanduser()
-        payload = load_checkpoint(run_dir / "checkpoints" / "last.pt")
-        if payload["mode"] != mode:
-            raise UserError(
-                f"--resume {run_dir}: that run trains mode '{payload['mode']}', not '{mode}'."
-            )
-        saved, now = _identity(payload["experiment"]), _identity(experiment_dict(exp))
-        if saved != now:
-            diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
-            raise UserError(
-                f"--resume {run_dir}: the run was made from a different experiment "
-                f"(sections that differ: {', '.join(diff)}). Resume with the same file and "
-                f"--set options, or with {run_dir / 'config.yaml'}."
-            )
-        return run_dir, payload
-    if out is None:
-        stamp = time.strftime("%Y%m%d-%H%M%S")
-        name = exp.output.name or f"{Path(source).stem}-{mode}-{stamp}"
-        out = Path(exp.output.dir).expanduser() / name
-    out = Path(out).expanduser()
-    if (out / "checkpoints" / "last.pt").exists():
-        raise UserError(f"{out} already holds a training run; use --resume {out} or another --out.")
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "config.yaml").write_text(yaml.safe_dump(experiment_dict(exp), sort_keys=False))
-    return out, None
-
-
-def train(exp, mode: str, run_dir: Path, resume: dict | None = None, progress=None) -> Path:
-    """Train to ``exp.training.iterations``, checkpointing; returns the last checkpoint."""
-    trainer = Trainer(exp, mode, run_dir, resume=resume)
-    if resume is not None:  # a resume may extend the budget: record the file it ran with
-        (Path(run_dir) / "config.yaml").write_text(
-            yaml.safe_dump(experiment_dict(exp), sort_keys=False)
+    if resume is None:
+        folder = RunFolder.named(exp.output, source, exp.training.type, out)
+        folder.create(exp.model_dump(mode="json"))
+        return folder.path, None
+    folder = RunFolder(resume)
+    payload = load_checkpoint(folder.resume_checkpoint())
+    try:  # a checkpoint of an older legforge stores the experiment in the old format
+        stored = experiment_model().model_validate(payload["experiment"])
+    except Exception:  # noqa: BLE001 - reported as a mismatch below
+        stored = None
+    if stored is not None and stored.training.type != exp.training.type:
+        raise UserError(
+            f"--resume {folder.path}: that run trains with '{stored.training.type}', not "
+            f"'{exp.training.type}'; resume with --mode {stored.training.type} (or the file's "
+            "training.type)."
         )
+    saved = _identity(stored.model_dump(mode="json")) if stored is not None else None
+    now = _identity(exp.model_dump(mode="json"))
+    if saved != now:
+        saved = saved or {}
+        diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
+        raise UserError(
+            f"--resume {folder.path}: the run was made from a different experiment "
+            f"(sections that differ: {', '.join(diff)}). Resume with the same file and "
+            f"--set/--mode options, or with {folder.path / 'config.yaml'}."
+        )
+    return folder.path, payload
+
+
+def train(exp: Experiment, run_dir: Path, resume: dict | None = None, progress=None) -> Path:
+    """Train to ``exp.training.iterations``, checkpointing; returns the last checkpoint."""
+    run = TrainingRun(exp, run_dir, resume=resume)
+    folder = RunFolder(run_dir)
+    if resume is not None:  # a resume may extend the budget: record the file it ran with
+        folder.write_config(exp.model_dump(mode="json"))
     from torch.utils.tensorboard import SummaryWriter
 
-    writer = SummaryWriter(str(Path(run_dir) / "tb"))
-    log_path = Path(run_dir) / "train.jsonl"
+    writer = SummaryWriter(str(folder.path / "tb"))
+    log_path = folder.path / "train.jsonl"
     if resume is not None and log_path.exists():  # drop rows past the checkpoint resumed from
         kept = []
         for line in log_path.read_text().splitlines():
             try:
-                if json.loads(line)["iteration"] <= trainer.iteration:
+                if json.loads(line)["iteration"] <= run.iteration:
                     kept.append(line + "\n")
             except (json.JSONDecodeError, KeyError, TypeError):
                 continue  # a line cut by a kill
         log_path.write_text("".join(kept))
     log = log_path.open("a")
     total = exp.training.iterations
-    start, first = time.perf_counter(), trainer.iteration
+    start, first = time.perf_counter(), run.iteration
     try:
-        while trainer.iteration < total:
+        while run.iteration < total:
             t0 = time.perf_counter()
-            stats = trainer.step()
+            stats = run.step()
             wall = time.perf_counter() - t0
             row = {
-                "iteration": trainer.iteration,
-                "samples_total": trainer.samples,
+                "iteration": run.iteration,
+                "samples_total": run.samples,
                 "wall_s": wall,
                 **stats.as_dict(),
             }
-            if trainer.env.curriculum:  # mean curriculum row, 0 (easiest) to levels - 1
-                row["terrain_level"] = float(trainer.env.level.mean())
+            if run.env.curriculum:  # mean curriculum row, 0 (easiest) to levels - 1
+                row["terrain_level"] = float(run.env.level.mean())
             log.write(json.dumps(row) + "\n")
             log.flush()
             for key, value in row.items():
                 if isinstance(value, int | float) and key != "iteration":
-                    writer.add_scalar(f"train/{key}", value, trainer.iteration)
-            if trainer.iteration % exp.training.checkpoint_every == 0 or trainer.iteration == total:
-                trainer.save()
+                    writer.add_scalar(f"train/{key}", value, run.iteration)
+            if run.iteration % exp.training.checkpoint_every == 0 or run.iteration == total:
+                run.save()
             if progress is not None:
                 progress(
                     IterationReport(
-                        trainer.iteration,
-                        total,
-                        stats,
-                        wall,
-                        time.perf_counter() - start,
-                        first,
+                        run.iteration, total, stats, wall, time.perf_counter() - start, first
                     )
                 )
     finally:
         writer.close()
         log.close()
-    return Path(run_dir) / "checkpoints" / "last.pt"
+    return folder.last_checkpoint

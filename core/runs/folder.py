@@ -1,4 +1,5 @@
-"""A run folder: the resolved config, ``evaluations.jsonl``, optimiser states, summary, plots.
+"""A run folder, for every job (training, optimisation, cost map, comparison): its name,
+the resolved config, the resume check, and the files each job keeps there.
 
 Every file is written atomically (temporary file, then rename), and evaluation lines
 are appended and synced one by one, so a run killed at any moment keeps every
@@ -10,6 +11,7 @@ from __future__ import annotations
 import json
 import os
 import pickle
+import time
 from pathlib import Path
 
 import yaml
@@ -22,22 +24,70 @@ class RunFolder:
     def __init__(self, path: Path):
         self.path = Path(path).expanduser()
 
+    @classmethod
+    def named(cls, output, source: Path | str, job: str, out: Path | None = None) -> RunFolder:
+        """``out``, else ``output.dir / output.name``, else a name made of the experiment
+        file's stem, the job and the time (``output``: the experiment's output section)."""
+        if out is not None:
+            return cls(out)
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        name = output.name or f"{Path(source).stem}-{job}-{stamp}"
+        return cls(Path(output.dir).expanduser() / name)
+
     @property
     def evaluations(self) -> Path:
         return self.path / "evaluations.jsonl"
+
+    @property
+    def checkpoints(self) -> Path:
+        return self.path / "checkpoints"
+
+    @property
+    def last_checkpoint(self) -> Path:
+        return self.checkpoints / "last.pt"
 
     def has_run(self) -> bool:
         return (self.path / "config.yaml").exists()
 
     def create(self, config: dict) -> None:
-        if self.evaluations.exists() and self.evaluations.stat().st_size > 0:
-            raise UserError(f"{self.path} already holds a run; use --resume {self.path}.")
+        """Make the folder and record the run's config (optimisations: an empty
+        ``evaluations.jsonl`` too); a folder that holds a run already is refused."""
+        if (self.evaluations.exists() and self.evaluations.stat().st_size > 0) or (
+            self.last_checkpoint.exists()
+        ):
+            raise UserError(
+                f"{self.path} already holds a run; use --resume {self.path} or another --out."
+            )
         try:
             self.path.mkdir(parents=True, exist_ok=True)
-            self.write_text("config.yaml", yaml.safe_dump(config, sort_keys=False))
+        except OSError as exc:
+            raise UserError(f"cannot write the run folder {self.path}: {exc.strerror}.") from None
+        self.write_config(config)
+
+    def write_config(self, config: dict) -> None:
+        self.write_text("config.yaml", yaml.safe_dump(config, sort_keys=False))
+
+    def start_evaluations(self) -> None:
+        try:
             self.evaluations.touch()
         except OSError as exc:
             raise UserError(f"cannot write the run folder {self.path}: {exc.strerror}.") from None
+
+    def resume_checkpoint(self) -> Path:
+        """The training checkpoint a resume continues from, or an error saying why there is none."""
+        if not self.path.is_dir():
+            raise UserError(
+                f"--resume {self.path}: no such folder; the run was never started there. "
+                "Start a new run (without --resume)."
+            )
+        if not self.last_checkpoint.exists():
+            raise UserError(
+                f"--resume {self.path}: the run holds no checkpoint yet (it stopped before its "
+                f"first, every training.checkpoint_every iterations), so there is nothing to "
+                f"resume. Start it again with --out {self.path} after removing the folder, or "
+                "with another --out."
+            )
+        return self.last_checkpoint
 
     def check_config(self, config: dict) -> None:
         path = self.path / "config.yaml"

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from legforge.api.errors import UserError
-from legforge.api.registry import Registry, did_you_mean, get_registry
+from legforge.api.registry import Registry, get_registry
+from legforge.config.schema import Experiment
 from legforge.sim.factory import DesignDim, ModelFactory
 from legforge.sim.terrain_field import TerrainField
 
 
-def design_dims(exp, registry: Registry | None = None) -> list[DesignDim]:
+def design_dims(exp: Experiment, registry: Registry | None = None) -> list[DesignDim]:
     """The experiment's design space, each axis with its design-parameter editor."""
     registry = registry or get_registry()
     return [
@@ -29,36 +29,8 @@ def robot_dims(robot_name: str, registry: Registry | None = None) -> tuple[objec
     return info.cls(), dims
 
 
-def parse_sets(sets: list[str], dims: list[DesignDim], robot_name: str) -> dict[str, float]:
-    """``NAME=VALUE`` pairs for a robot's design parameters, checked against the bounds."""
-    by_name = {d.name: d for d in dims}
-    values = {}
-    for item in sets:
-        name, sep, raw = item.partition("=")
-        name = name.strip()
-        if not sep:
-            raise UserError(f"--set {item!r}: write NAME=VALUE, e.g. thigh_length_scale=1.2")
-        if name not in by_name:
-            raise UserError(
-                f"--set {name}: robot {robot_name} has no design parameter '{name}'. "
-                f"Valid: {', '.join(by_name) or 'none'}.{did_you_mean(name, by_name)}"
-            )
-        try:
-            value = float(raw)
-        except ValueError:
-            raise UserError(f"--set {name}={raw}: the value must be a number") from None
-        dim = by_name[name]
-        if not dim.low <= value <= dim.high:
-            raise UserError(
-                f"--set {name}={value:g}: outside its bounds [{dim.low:g}, {dim.high:g}] "
-                f"(nominal {dim.nominal:g})"
-            )
-        values[name] = value
-    return values
-
-
 def terrain_field(
-    exp,
+    exp: Experiment,
     registry: Registry | None = None,
     *,
     curriculum_levels: int = 0,
@@ -76,12 +48,12 @@ def terrain_field(
     return TerrainField(terrains, levels, seed=exp.seed if seed is None else seed)
 
 
-def training_terrains(exp) -> list:
+def training_terrains(exp: Experiment) -> list:
     """The terrain sections a training mixes: ``training.terrains``, else the experiment's."""
     return list(getattr(exp.training, "terrains", None) or [exp.terrain])
 
 
-def model_factory(exp, registry: Registry | None = None, **ground) -> ModelFactory:
+def model_factory(exp: Experiment, registry: Registry | None = None, **ground) -> ModelFactory:
     registry = registry or get_registry()
     robot = registry.create("robots", exp.robot)
     return ModelFactory(robot, design_dims(exp, registry), terrain_field(exp, registry, **ground))

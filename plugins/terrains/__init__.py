@@ -18,6 +18,7 @@ class Flat(Terrain):
     """Flat ground (difficulty has no effect)."""
 
     name = "flat"
+    has_relief = False
 
     def heights(self, difficulty, shape, cell_m, rng):
         return np.zeros(shape)

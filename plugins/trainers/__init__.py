@@ -1,1 +1,110 @@
-"""Built-in training algorithms."""
+"""Built-in training algorithms: ``specialised``, ``naive`` and ``fomaml`` (the paper's MAML).
+
+- specialised: PPO on the nominal design;
+- naive: PPO with each environment's design drawn uniformly from the design space, drawn
+  anew every episode's worth of iterations (so episodes are not cut short);
+- fomaml: each outer update samples M designs; for each, from theta, take the inner PPO
+  update(s) to theta_i' (a fresh Adam, as adaptation does), collect fresh rollouts with
+  theta_i' and take one more PPO update to theta_i''; theta moves by beta times the mean of
+  (theta_i'' - theta_i'): the post-adaptation PPO step, computed at theta_i', applied to
+  theta (first-order MAML). Normaliser statistics are taken from the last task.
+
+Registered through the ``legforge`` entry-point group like any third-party plugin.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from pydantic import Field
+
+from legforge import hookimpl
+from legforge.api import PluginConfig, TrainingAlgorithm
+from legforge.learn.adaptation import adapt_together, prepare
+from legforge.learn.ppo import parameter_names
+from legforge.learn.rollout import Stats
+
+
+class Specialised(TrainingAlgorithm):
+    """PPO on one design: the experiment's nominal design (move it with --set)."""
+
+    name = "specialised"
+
+    def iteration(self, run) -> Stats:
+        return run.learner.iteration()
+
+
+class Naive(TrainingAlgorithm):
+    """PPO over the design space: each robot's design drawn uniformly, anew every episode."""
+
+    name = "naive"
+
+    def start(self, run) -> None:
+        self._draw(run)
+
+    def resumed(self, run) -> None:
+        self._draw(run)
+
+    def _draw(self, run) -> None:
+        run.env.set_designs(run.sample_designs(run.env.num_envs))
+        run.learner.refresh_obs()
+
+    def iteration(self, run) -> Stats:
+        per_episode = max(1, run.env.max_episode_length // run.exp.training.steps_per_env)
+        if run.iteration > 0 and run.iteration % per_episode == 0:
+            self._draw(run)
+        return run.learner.iteration()
+
+
+class FOMAMLConfig(PluginConfig):
+    meta_batch: int = Field(5, ge=1, description="Designs sampled per outer update (M).")
+    inner_steps: int = Field(1, ge=1, description="Inner PPO updates per design.")
+    inner_learning_rate: float = Field(5e-4, gt=0, description="Adam step of the inner updates.")
+    outer_step: float = Field(
+        1.0, gt=0, description="Outer step size beta applied to the aggregated meta-gradient."
+    )
+
+
+class FOMAML(TrainingAlgorithm):
+    """First-order MAML (the paper's meta-learner): theta moves by the post-adaptation steps."""
+
+    name = "fomaml"
+    Config = FOMAMLConfig
+    cuts_episodes = True  # each task resets every robot onto its design
+
+    def iteration(self, run) -> Stats:
+        meta, t = self.config, run.exp.training
+        learner, env = run.learner, run.env
+        theta = learner.state()
+        names = parameter_names(learner)
+        deltas = {
+            part: {k: torch.zeros_like(theta[part][k]) for k in names[part]}
+            for part in ("actor", "critic")
+        }
+        total = Stats()
+        for design in run.sample_designs(meta.meta_batch):
+            env.set_designs(np.tile(design, (t.num_envs, 1)))
+            prepare(learner, theta, meta.inner_learning_rate)
+            seed = int(run.rng.integers(2**31))
+            for s in adapt_together(env, [learner], meta.inner_steps, seed)[0]:
+                total.add(s)
+            learner.refresh_obs()
+            adapted = learner.state()
+            learner.set_learning_rate(t.learning_rate)
+            total.add(learner.iteration())  # post-adaptation rollout and PPO step
+            post = learner.state()
+            for part in ("actor", "critic"):
+                for k in names[part]:
+                    deltas[part][k] += (post[part][k] - adapted[part][k]) / meta.meta_batch
+        new = learner.state()  # normaliser buffers from the last task
+        for part in ("actor", "critic"):
+            for k in names[part]:
+                new[part][k] = theta[part][k] + meta.outer_step * deltas[part][k]
+        learner.load(new, optimizer=False)
+        return total.mean_over(meta.meta_batch * (meta.inner_steps + 1))
+
+
+@hookimpl
+def register_trainers(register):
+    for cls in (Specialised, Naive, FOMAML):
+        register(cls)

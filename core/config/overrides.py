@@ -1,0 +1,138 @@
+"""The one place where the command line changes an experiment, always re-validated.
+
+Every override (``--set``, ``--mode``, ``--iterations``, ``--init-policy``, ``--policy``,
+``--terrain``, a benchmark's population) goes through ``override``: the experiment as
+plain data, the change merged in, the whole validated again, so a change is checked
+exactly as the same key in a file would be.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pydantic import ValidationError
+
+from legforge.api.errors import UserError
+from legforge.api.registry import did_you_mean
+from legforge.config.schema import LEGACY_MODES, Experiment, TrainingConfig, experiment_model
+
+
+def override(exp: Experiment, changes: dict[str, Any], where: str) -> Experiment:
+    """``exp`` with ``changes`` merged in (nested mappings merge key by key), validated;
+    ``where`` names the option in an error (e.g. ``--iterations 0``)."""
+    data = _merge(exp.model_dump(mode="json"), changes)
+    try:
+        return experiment_model(exp.registry).model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        key = ".".join(str(p) for p in err["loc"] if not str(p).startswith("function-"))
+        msg = err["msg"].removeprefix("Value error, ")
+        raise UserError(f"{where}: {msg} (key {key}).") from None
+
+
+def _merge(data: dict, changes: dict) -> dict:
+    out = dict(data)
+    for key, value in changes.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def with_algorithm(exp: Experiment, name: str) -> Experiment:
+    """``--mode NAME``: train with another algorithm (``meta`` is ``fomaml``); the common
+    training keys stay, the previous algorithm's own options go."""
+    name = LEGACY_MODES.get(name, name)
+    known = sorted(exp.registry.kinds["trainers"])
+    if name not in known:
+        raise UserError(
+            f"--mode {name}: no training algorithm of that name. Installed: {', '.join(known)} "
+            f"(meta is fomaml).{did_you_mean(name, known)}"
+        )
+    if name == exp.training.type:
+        return exp
+    training = exp.training.model_dump(mode="json")
+    common = {k: v for k, v in training.items() if k in TrainingConfig.model_fields}
+    if "terrains" in training:
+        common["terrains"] = training["terrains"]
+    data = {**exp.model_dump(mode="json"), "training": {**common, "type": name}}
+    return experiment_model(exp.registry).model_validate(data)
+
+
+def parse_sets(sets: list[str], dims, robot_name: str) -> dict[str, float]:
+    """``NAME=VALUE`` pairs for a robot's design parameters (``dims``: objects with ``name``,
+    ``low``, ``high``, ``nominal``), checked against the bounds."""
+    by_name = {d.name: d for d in dims}
+    values = {}
+    for item in sets:
+        name, sep, raw = item.partition("=")
+        name = name.strip()
+        if not sep:
+            raise UserError(f"--set {item!r}: write NAME=VALUE, e.g. thigh_length_scale=1.2")
+        if name not in by_name:
+            raise UserError(
+                f"--set {name}: robot {robot_name} has no design parameter '{name}'. "
+                f"Valid: {', '.join(by_name) or 'none'}.{did_you_mean(name, by_name)}"
+            )
+        try:
+            value = float(raw)
+        except ValueError:
+            raise UserError(f"--set {name}={raw}: the value must be a number") from None
+        dim = by_name[name]
+        if not dim.low <= value <= dim.high:
+            raise UserError(
+                f"--set {name}={value:g}: outside its bounds [{dim.low:g}, {dim.high:g}] "
+                f"(nominal {dim.nominal:g})"
+            )
+        values[name] = value
+    return values
+
+
+def with_nominal(exp: Experiment, sets: list[str]) -> Experiment:
+    """``--set``: the nominal design moved to ``NAME=VALUE`` pairs (the design a specialised
+    policy trains on)."""
+    if not sets:
+        return exp
+    values = parse_sets(sets, exp.robot.design, exp.robot.type)  # entries carry the bounds
+    design = [
+        {**e.model_dump(mode="json"), **({"nominal": values[e.name]} if e.name in values else {})}
+        for e in exp.robot.design
+    ]
+    return override(exp, {"robot": {"design": design}}, f"--set {' '.join(sets)}")
+
+
+def with_terrain(exp: Experiment, spec: str | None) -> Experiment:
+    """``--terrain NAME[:PRESET]``: the experiment's terrain replaced."""
+    if not spec:
+        return exp
+    name, _, preset = spec.partition(":")
+    data = exp.model_dump(mode="json")
+    data["terrain"] = {"type": name, **({"preset": preset} if preset else {})}
+    try:
+        return experiment_model(exp.registry).model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        raise UserError(
+            f"--terrain {spec}: {err['msg']}. Write NAME or NAME:PRESET with a preset easy, "
+            f"mid or hard (terrains: {', '.join(sorted(exp.registry.kinds['terrains']))})."
+        ) from None
+
+
+def apply_training_options(
+    exp: Experiment,
+    *,
+    mode: str | None = None,
+    iterations: int | None = None,
+    init_policy: str | None = None,
+    sets: list[str] = (),
+) -> Experiment:
+    """``legforge train``'s options, in the order a user reads them."""
+    if mode is not None:
+        exp = with_algorithm(exp, mode)
+    changes = {"iterations": iterations, "init_policy": init_policy}
+    changes = {k: v for k, v in changes.items() if v is not None}
+    if changes:
+        where = " ".join(f"--{k.replace('_', '-')} {v}" for k, v in changes.items())
+        exp = override(exp, {"training": changes}, where)
+    return with_nominal(exp, list(sets))

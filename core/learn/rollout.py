@@ -1,0 +1,196 @@
+"""The one rollout loop: training, adaptation, scoring, evaluation and rendering all step here.
+
+``rollout`` steps an environment for up to ``steps`` control steps with the actions
+``act(obs)`` returns, hands every transition to ``observe`` (which may stop the loop by
+returning False) and times the simulation apart from the policy. ``Cohort`` is the
+stochastic form for learning: several rsl-rl PPOs, each on its own slice of one batch and
+(optionally) its own torch random stream, collecting into their rollout storage.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import torch
+
+
+@dataclass
+class Timing:
+    sim_s: float = 0.0
+    policy_s: float = 0.0
+    update_s: float = 0.0
+
+
+@dataclass
+class Stats:
+    """What one rollout (and its update) measured."""
+
+    samples: int = 0
+    mean_reward: float = 0.0
+    vel_error_mps: float = 0.0
+    episodes: int = 0
+    falls: int = 0
+    sim_s: float = 0.0
+    policy_s: float = 0.0
+    update_s: float = 0.0
+    losses: dict = field(default_factory=dict)
+
+    def add(self, other: Stats) -> None:
+        """Accumulate ``other`` (its sums; ``mean_over`` turns the means back into means)."""
+        for key in ("samples", "mean_reward", "vel_error_mps", "episodes", "falls"):
+            setattr(self, key, getattr(self, key) + getattr(other, key))
+        for key in ("sim_s", "policy_s", "update_s"):
+            setattr(self, key, getattr(self, key) + getattr(other, key))
+        for k, v in other.losses.items():
+            self.losses[k] = self.losses.get(k, 0.0) + v
+
+    def mean_over(self, parts: int) -> Stats:
+        """These accumulated stats as the means over ``parts`` rollouts."""
+        self.mean_reward /= parts
+        self.vel_error_mps /= parts
+        self.losses = {k: v / parts for k, v in self.losses.items()}
+        return self
+
+    @property
+    def fall_rate(self) -> float:
+        return self.falls / self.episodes if self.episodes else 0.0
+
+    def as_dict(self) -> dict:
+        return {
+            "samples": self.samples,
+            "mean_reward": self.mean_reward,
+            "vel_error_mps": self.vel_error_mps,
+            "fall_rate": self.fall_rate,
+            "episodes": self.episodes,
+            "sim_s": self.sim_s,
+            "policy_s": self.policy_s,
+            "update_s": self.update_s,
+            **{f"loss_{k}": v for k, v in self.losses.items()},
+        }
+
+
+@dataclass
+class Transition:
+    """One control step: what the environment returned for the actions taken."""
+
+    step: int
+    obs: object  # TensorDict, (num_envs, ...)
+    rewards: torch.Tensor  # (num_envs,)
+    dones: torch.Tensor  # (num_envs,)
+    extras: dict
+
+
+def rollout(
+    env,
+    act: Callable,
+    steps: int,
+    observe: Callable[[Transition], bool | None] | None = None,
+    *,
+    obs=None,
+    timing: Timing | None = None,
+):
+    """Step ``env`` up to ``steps`` times from ``obs`` (default: its current observations);
+    returns the last observations. Inference mode throughout: nothing here is trained."""
+    timing = timing if timing is not None else Timing()
+    obs = env.get_observations() if obs is None else obs
+    with torch.inference_mode():
+        for step in range(steps):
+            t0 = time.perf_counter()
+            actions = act(obs)
+            t1 = time.perf_counter()
+            obs, rewards, dones, extras = env.step(actions)
+            t2 = time.perf_counter()
+            go_on = observe(Transition(step, obs, rewards, dones, extras)) if observe else None
+            timing.policy_s += (t1 - t0) + (time.perf_counter() - t2)
+            timing.sim_s += t2 - t1
+            if go_on is False:
+                break
+    return obs
+
+
+class _rng:
+    """Run a block on member ``c``'s own torch random stream (no-op without streams)."""
+
+    def __init__(self, states, c):
+        self.states, self.c = states, c
+
+    def __enter__(self):
+        if self.states is not None:
+            self.saved = torch.get_rng_state()
+            torch.set_rng_state(self.states[self.c])
+
+    def __exit__(self, *exc):
+        if self.states is not None:
+            self.states[self.c] = torch.get_rng_state()
+            torch.set_rng_state(self.saved)
+
+
+class Cohort:
+    """PPO learners, learner c on environments ``[c * n, (c + 1) * n)`` of ``env``.
+
+    With ``seed`` each learner draws its action noise and mini-batches from its own torch
+    stream seeded by ``seed`` (so a candidate's adaptation does not depend on the others in
+    its batch); without, all draw from torch's global stream (plain training).
+    """
+
+    def __init__(self, env, learners: list, seed: int | None = None):
+        self.env, self.learners = env, learners
+        self.n = env.num_envs // len(learners)
+        self.rng = None
+        if seed is not None:
+            self.rng = [torch.Generator().manual_seed(seed).get_state() for _ in learners]
+        self.obs = None  # the last observations of a collect
+
+    def slice(self, c: int) -> slice:
+        return slice(c * self.n, (c + 1) * self.n)
+
+    def collect(self, steps: int, timing: Timing, obs=None) -> list[Stats]:
+        """``steps`` stochastic steps from ``obs`` (default: the env's current observations)
+        into each learner's storage, then its returns; one ``Stats`` per learner (reward and
+        velocity error are per-step means)."""
+        learners, n = self.learners, self.n
+        out = [Stats(samples=steps * n) for _ in learners]
+
+        def act(obs):
+            actions = []
+            for c, learner in enumerate(learners):
+                with _rng(self.rng, c):
+                    actions.append(learner.alg.act(obs[self.slice(c)]))
+            return torch.cat(actions) if len(actions) > 1 else actions[0]
+
+        def observe(t: Transition):
+            vel = self.env.signals["vel_error_mps"]
+            for c, learner in enumerate(learners):
+                sl = self.slice(c)
+                learner.alg.process_env_step(
+                    t.obs[sl], t.rewards[sl], t.dones[sl], {"time_outs": t.extras["time_outs"][sl]}
+                )
+                s = out[c]
+                s.mean_reward += float(t.rewards[sl].mean())
+                s.vel_error_mps += float(vel[sl].mean())
+                s.episodes += int(t.dones[sl].sum())
+                s.falls += int(t.extras["fell"][sl].sum())
+
+        obs = rollout(self.env, act, steps, observe, obs=obs, timing=timing)
+        t0 = time.perf_counter()
+        with torch.inference_mode():
+            for c, learner in enumerate(learners):
+                learner.alg.compute_returns(obs[self.slice(c)])
+        timing.policy_s += time.perf_counter() - t0
+        self.obs = obs
+        for s in out:
+            s.mean_reward /= steps
+            s.vel_error_mps /= steps
+        return out
+
+    def update(self, timing: Timing) -> list[dict]:
+        """One PPO update per learner, each on its own stream; their losses."""
+        losses = []
+        for c, learner in enumerate(self.learners):
+            t0 = time.perf_counter()
+            with _rng(self.rng, c):
+                losses.append(learner.alg.update())
+            timing.update_s += time.perf_counter() - t0
+        return losses
