@@ -18,7 +18,7 @@ import torch
 
 from legforge.api.registry import get_registry
 from legforge.config.overrides import override
-from legforge.config.schema import CommandRanges
+from legforge.config.schema import CommandRanges, Experiment
 from legforge.sim.builders import robot_dims
 from legforge.sim.env import BatchEnv
 from legforge.sim.factory import ModelFactory
@@ -99,7 +99,7 @@ def bench_env(
     }
 
 
-def bench_train(exp, iterations: int = 3, repeats: int = 3, progress=None) -> dict:
+def bench_train(exp: Experiment, iterations: int = 3, repeats: int = 3, progress=None) -> dict:
     """Training samples/s (naive PPO and meta) with the sim / policy / update split, the
     environment's own steps/s at the same size, and the wall time of one adaptation."""
     import tempfile
@@ -159,7 +159,7 @@ def bench_train(exp, iterations: int = 3, repeats: int = 3, progress=None) -> di
 
 
 def bench_optimize(
-    exp, policy: str | None, population: int = 35, generations: int = 30, progress=None
+    exp: Experiment, policy: str | None, population: int = 35, generations: int = 30, progress=None
 ) -> dict:
     """One measured generation at the experiment's protocol, split and extrapolated.
 
@@ -232,7 +232,7 @@ def bench_optimize(
 
 
 def bench_executors(
-    exp,
+    exp: Experiment,
     policy: str | None,
     population: int = 8,
     repeats: int = 3,

@@ -89,27 +89,87 @@ def check_plugin(cls, robot: api.Robot | None = None) -> None:
         raise AssertionError(f"plugin {name!r} ({kind}):\n- " + "\n- ".join(problems))
 
 
+def _default_robot(robot):
+    if robot is not None:
+        return robot
+    from legforge.api.registry import get_registry
+
+    try:
+        return get_registry().get("robots", "custom_quadruped").cls()
+    except api.PluginError:
+        raise AssertionError(
+            "give check_plugin a robot to try this plugin on (custom_quadruped is not installed)"
+        ) from None
+
+
 def _check_robot(cls, config, robot):
-    problems = []
+    """The robot contract (``legforge.api.robot``), then a few control steps of the env."""
+    import mujoco
+
     bot = cls(config)
-    spec = bot.build_spec()
-    model = spec.compile()
-    if model.nu == 0:
-        problems.append("the robot has no actuators")
+    model = bot.build_spec().compile()
+    problems = []
+    if not bot.legs:
+        return ["the robot declares no legs (Robot.legs)"]
+    for leg in bot.legs:
+        names = (
+            [(mujoco.mjtObj.mjOBJ_JOINT, j) for j in leg.joints]
+            + [
+                (mujoco.mjtObj.mjOBJ_BODY, b)
+                for b in (leg.thigh_body, leg.shank_body, leg.foot_body)
+            ]
+            + [(mujoco.mjtObj.mjOBJ_GEOM, leg.foot_geom)]
+        )
+        for obj, name in names:
+            if mujoco.mj_name2id(model, obj, name) < 0:
+                problems.append(f"leg {leg.name}: no {obj.name[6:].lower()} named {name!r}")
+    for body in [bot.base_body, *bot.contact_bodies()]:
+        if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body) < 0:
+            problems.append(f"no body named {body!r} (base_body or contact_bodies())")
+    if problems:
+        return problems
+    joints = [model.joint(j).id for j in bot.joint_names]
+    if model.nu != len(joints) or list(model.actuator_trnid[:, 0]) != joints:
+        problems.append("one motor actuator per leg joint is needed, in the order of Robot.legs")
+    adr = [int(model.jnt_qposadr[j]) for j in joints]
+    if adr != list(range(adr[0], adr[0] + len(adr))):
+        problems.append("the legs' joints must follow each other in qpos, in leg order")
     pose = np.asarray(bot.default_joint_pos())
-    if pose.shape != (model.nu,):
-        problems.append(f"default_joint_pos() is {pose.shape}, expected ({model.nu},)")
+    if pose.shape != (len(joints),):
+        problems.append(f"default_joint_pos() is {pose.shape}, expected ({len(joints)},)")
+    limits = np.asarray(bot.motor_limits(model))
+    if limits.shape != (3, len(joints)) or not np.all(limits > 0):
+        problems.append(f"motor_limits() must be positive (3, {len(joints)}), got {limits.shape}")
+    for gain in bot.pd_gains(model):
+        if np.shape(gain) not in ((), (len(joints),)):
+            problems.append(f"pd_gains() gives a gain of shape {np.shape(gain)}")
     for pname, default in cls.design_defaults.items():
         if not default.low <= default.nominal <= default.high:
             problems.append(f"design default {pname}: nominal outside [low, high]")
-    return problems
+    return problems or _step_robot(bot)
+
+
+def _step_robot(bot) -> list[str]:
+    """A few control steps of the environment with the robot at its nominal design."""
+    import torch
+
+    from legforge.config.schema import CommandRanges
+    from legforge.sim.env import BatchEnv
+    from legforge.sim.factory import ModelFactory
+
+    try:
+        env = BatchEnv(ModelFactory(bot, [], ground=None), 4, commands=CommandRanges())
+        for _ in range(10):
+            obs, reward, _, _ = env.step(torch.zeros(4, env.num_actions))
+    except Exception as exc:  # noqa: BLE001 - reported as a contract failure
+        return [f"the environment fails with this robot: {type(exc).__name__}: {exc}"]
+    if env.diverged_total or not torch.isfinite(obs["policy"]).all():
+        return ["10 control steps at the stance diverged or gave non-finite observations"]
+    return []
 
 
 def _check_design_parameter(cls, config, robot):
-    if robot is None:
-        from legforge.plugins.robots.robots import CustomQuadruped
-
-        robot = CustomQuadruped()
+    robot = _default_robot(robot)
     param = cls(config)
     nominal = robot.build_spec().compile()
     spec = robot.build_spec()
@@ -148,22 +208,30 @@ def _check_terrain(cls, config, robot):
 
 
 def _signals(steps=7, envs=3, joints=12, seed=0):
+    """Random signals of every name in the vocabulary, with its shape."""
+    from legforge.api.signals import SIGNALS
+
     rng = np.random.default_rng(seed)
-    return {
-        "vel_error_mps": np.abs(rng.normal(size=(steps, envs))),
-        "yaw_rate_error_rad_s": np.abs(rng.normal(size=(steps, envs))),
-        "joint_torque_nm": rng.normal(size=(steps, envs, joints)) * 20,
-        "joint_speed_rad_s": rng.normal(size=(steps, envs, joints)) * 3,
-        "base_speed_mps": np.abs(rng.normal(size=(steps, envs))),
-        "total_mass_kg": np.full(envs, 50.0),
+    shapes = {
+        "(steps, envs)": (steps, envs),
+        "(steps, envs, joints)": (steps, envs, joints),
+        "(envs,)": (envs,),
     }
+    out = {name: np.abs(rng.normal(size=shapes[s.shape])) for name, s in SIGNALS.items()}
+    out["joint_torque_nm"] = rng.normal(size=(steps, envs, joints)) * 20
+    out["joint_speed_rad_s"] = rng.normal(size=(steps, envs, joints)) * 3
+    out["total_mass_kg"] = np.full(envs, 50.0)
+    return out
 
 
 def _check_objective(cls, config, robot):
     signals = _signals()
     unknown = set(cls.signals) - set(signals)
     if unknown:
-        return [f"signals names unknown signals: {sorted(unknown)}"]
+        return [
+            f"signals names unknown signals: {sorted(unknown)} (legforge.api.signals.SIGNALS "
+            f"has {', '.join(signals)})"
+        ]
     cost = np.asarray(cls(config)({k: signals[k] for k in cls.signals}))
     if cost.shape != (3,) or not np.all(np.isfinite(cost)):
         return [f"the cost must be finite (num_envs,) = (3,), got {cost.shape}"]
@@ -206,6 +274,41 @@ def _check_executor(cls, config, robot):
     return problems
 
 
+def _check_trainer(cls, config, robot):
+    """Options that do not shadow the common training keys, and one tiny iteration."""
+    import tempfile
+
+    from legforge.config.schema import TrainingConfig, experiment_model
+    from legforge.learn.training import TrainingRun
+
+    clash = sorted(set(cls.Config.model_fields) & set(TrainingConfig.model_fields))
+    if clash:
+        return [f"Config redefines common training keys: {', '.join(clash)}"]
+    robot = _default_robot(robot)
+    exp = experiment_model().model_validate(
+        {
+            "robot": {"type": robot.name, "design": [{"type": n} for n in robot.design_defaults]},
+            "terrain": {"type": "flat"},
+            "objective": {"type": "C_v"},
+            "training": {
+                "type": cls.name,
+                "iterations": 1,
+                "num_envs": 8,
+                "steps_per_env": 4,
+                "num_mini_batches": 1,
+                "num_learning_epochs": 1,
+                "hidden_dims": [8],
+            },
+        }
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        run = TrainingRun(exp, tmp)
+        stats = run.step()
+    if stats.samples <= 0 or not np.isfinite(stats.mean_reward):
+        return [f"one iteration gave {stats.samples} samples, mean reward {stats.mean_reward}"]
+    return []
+
+
 CHECKS = {
     "robots": _check_robot,
     "design_parameters": _check_design_parameter,
@@ -213,6 +316,7 @@ CHECKS = {
     "objectives": _check_objective,
     "optimizers": _check_optimizer,
     "executors": _check_executor,
+    "trainers": _check_trainer,
 }
 
 

@@ -3,6 +3,7 @@
 import re
 
 from legforge.api import hookspecs
+from legforge.api.registry import KINDS
 
 from .conftest import ROOT
 
@@ -10,7 +11,7 @@ from .conftest import ROOT
 def test_every_hook_is_documented_in_readme():
     readme = (ROOT / "README.md").read_text()
     hooks = [name for name in dir(hookspecs) if name.startswith("register_")]
-    assert len(hooks) == 6
+    assert len(hooks) == len(KINDS)  # one hook per plugin kind
     for hook in hooks:
         assert re.search(rf"`{hook}`", readme), f"README does not document hook {hook}"
 

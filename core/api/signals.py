@@ -36,7 +36,7 @@ SIGNALS: dict[str, Signal] = {
             "positive mechanical power summed over joints, substep mean",
         ),
         Signal("base_speed_mps", "m/s", "(steps, envs)", "horizontal base speed |v_xy|"),
-        Signal("total_mass_kg", "kg", "(steps, envs)", "the design's total mass"),
+        Signal("total_mass_kg", "kg", "(envs,)", "the design's total mass (per environment)"),
         Signal("diverged", "", "(steps, envs)", "the simulation diverged at this step (reset)"),
         Signal("fell", "", "(steps, envs)", "the robot fell at this step (reset)"),
     )

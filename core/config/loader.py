@@ -10,7 +10,7 @@ from pydantic import BaseModel, ValidationError
 
 from legforge.api.errors import ExperimentError
 from legforge.api.registry import Registry, did_you_mean
-from legforge.config.schema import ExperimentBase, experiment_model
+from legforge.config.schema import ExperimentBase, experiment_model, migrate
 
 MAX_ERRORS = 5
 
@@ -79,7 +79,8 @@ def validate_experiment(
     try:
         return model.model_validate(data)
     except ValidationError as exc:
-        raise ExperimentError(format_errors(exc, data, path, lines or {}, model)) from None
+        # errors are located in the data as validated (a training section given its type)
+        raise ExperimentError(format_errors(exc, migrate(data), path, lines or {}, model)) from None
 
 
 def _key_path(loc: tuple, data: Any) -> tuple:

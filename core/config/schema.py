@@ -129,7 +129,8 @@ class ExperimentBase(Section):
     @model_validator(mode="before")
     @classmethod
     def _migrate(cls, data: Any) -> Any:
-        """Experiments of legforge before training algorithms were plugins: ``training.mode``
+        """A training section without ``type`` trains with the default algorithm (fomaml).
+        Experiments of legforge before training algorithms were plugins: ``training.mode``
         (specialised, naive, meta) and ``training.meta`` become ``training.type`` (``meta`` is
         ``fomaml``) and its options, so that old files, run folders and checkpoints load."""
         return migrate(data)
@@ -175,17 +176,20 @@ class ExperimentBase(Section):
 LEGACY_MODES = {"specialised": "specialised", "naive": "naive", "meta": "fomaml"}
 
 
+DEFAULT_TRAINER = "fomaml"
+
+
 def migrate(data: Any) -> Any:
-    """``data`` with a legacy training section (``mode``, ``meta``) in today's form."""
+    """``data`` with its training section in today's form: a legacy section (``mode``,
+    ``meta``) translated, and a section without ``type`` given the default algorithm."""
     training = data.get("training") if isinstance(data, dict) else None
     if not isinstance(training, dict) or "type" in training:
-        return data
-    if "mode" not in training and "meta" not in training:
         return data
     training = dict(training)
     mode = training.pop("mode", "meta")
     meta = training.pop("meta", None)
-    training["type"] = LEGACY_MODES.get(mode, mode)
+    training["type"] = LEGACY_MODES.get(mode, mode) if isinstance(mode, str) else mode
+    # a naive or specialised run of old stored the (unused) MAML defaults: dropped
     if training["type"] == "fomaml" and isinstance(meta, dict):
         training.update({k: v for k, v in meta.items() if k != "first_order"})
     return {**data, "training": training}
@@ -266,7 +270,7 @@ def _training_field(registry: Registry):
     return (
         union,
         Field(
-            {"type": "fomaml"},
+            {"type": DEFAULT_TRAINER},
             validate_default=True,
             description="Training: the algorithm (type) and its settings.",
         ),

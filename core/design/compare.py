@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from legforge.api.errors import UserError
+from legforge.config.schema import Experiment
 from legforge.learn.adaptation import Adapter, evaluate_policy
 from legforge.learn.policy import load_policy
 from legforge.learn.ppo import Learner, resolve_device
@@ -23,7 +24,7 @@ from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
 
-def _scorer(exp, cfg, seed):
+def _scorer(exp: Experiment, cfg, seed):
     factory = model_factory(exp)
     env = BatchEnv(
         factory, cfg.episodes, commands=exp.evaluation.commands, seed=seed, episode_s=cfg.seconds
@@ -38,7 +39,7 @@ def _scorer(exp, cfg, seed):
     return factory, score, adapter
 
 
-def run_compare(exp, out_dir: Path, progress=None) -> dict:
+def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
     cfg = exp.compare
     if not cfg.meta or not cfg.naive:
         raise UserError("compare: give compare.meta and compare.naive (policy names or paths).")

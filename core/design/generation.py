@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from legforge.api.registry import get_registry
-from legforge.config.schema import experiment_model
+from legforge.config.schema import Experiment, experiment_model
 from legforge.learn.adaptation import adapt_together, make_learners
 from legforge.learn.ppo import resolve_device
 from legforge.learn.rollout import Timing, Transition, rollout
@@ -34,7 +34,7 @@ class GenerationEvaluator:
         self,
         factory,
         objectives: dict,
-        exp,
+        exp: Experiment,
         weights: dict,
         device: str | None = None,
         max_batch_sims: int = 12_000,
@@ -62,7 +62,7 @@ class GenerationEvaluator:
     def _evaluate_batch(self, designs, seed: int) -> list[dict]:
         t_start = time.perf_counter()
         a, e = self.exp.adaptation, self.exp.evaluation
-        designs = [self.factory.check(d) for d in designs]
+        designs = [np.asarray(d, dtype=float) for d in designs]  # checked by set_designs
         count, n = len(designs), a.num_envs
         timing = Timing()
         env = BatchEnv(
@@ -161,14 +161,14 @@ class EvaluatorSetup:
 
 
 class EvaluateTask:
-    """``(designs, seed)`` to the candidates' results, in a worker."""
+    """``(designs, seed)`` to the candidates' results, in a worker (designs: ``(D,)`` arrays)."""
 
     def __init__(self, evaluator: GenerationEvaluator):
         self.evaluator = evaluator
 
     def __call__(self, item: tuple[list, int]) -> list[dict]:
         designs, seed = item
-        return self.evaluator.evaluate([np.asarray(d, dtype=float) for d in designs], seed=seed)
+        return self.evaluator.evaluate(designs, seed=seed)
 
 
 def split(items: list, parts: int) -> list[list[int]]:

@@ -17,6 +17,7 @@ import numpy as np
 
 from legforge.api.errors import UserError
 from legforge.api.registry import get_registry
+from legforge.config.schema import Experiment
 from legforge.design.generation import EvaluatorSetup, split
 from legforge.learn.policy import load_policy
 from legforge.runs.folder import RunFolder
@@ -34,14 +35,14 @@ class Progress:
     start: int = 0  # generations replayed from the run folder (they took no time)
 
 
-def run_config(exp) -> dict:
+def run_config(exp: Experiment) -> dict:
     """What a run folder records and a resume must match (the output location aside)."""
     data = exp.model_dump(mode="json")
     data.pop("output", None)
     return data
 
 
-def make_optimizer(exp, registry=None):
+def make_optimizer(exp: Experiment, registry=None):
     registry = registry or get_registry()
     dims = design_dims(exp, registry)
     return registry.create(
@@ -54,7 +55,7 @@ def make_optimizer(exp, registry=None):
     )
 
 
-def _setup(exp, policy_name: str | None, objectives: list[dict] | None = None):
+def _setup(exp: Experiment, policy_name: str | None, objectives: list[dict] | None = None):
     """What each worker builds its evaluator from, and the policy it scores with."""
     name = policy_name or exp.policy
     if not name:
@@ -75,7 +76,7 @@ def _setup(exp, policy_name: str | None, objectives: list[dict] | None = None):
     return EvaluatorSetup(exp.model_dump(mode="json"), policy.weights, objectives), policy
 
 
-def _evaluator(exp, policy_name: str | None):
+def _evaluator(exp: Experiment, policy_name: str | None):
     """An evaluator in this process (benchmarks)."""
     setup, policy = _setup(exp, policy_name)
     return setup().evaluator, policy
@@ -91,18 +92,24 @@ def run_tasks(executor, designs: list, seed: int, record=None) -> list[dict]:
             if record is not None:
                 record(i, result)
 
-    done = executor.map([([list(map(float, designs[i])) for i in p], seed) for p in parts], arrived)
+    tasks = [([np.asarray(designs[i], dtype=float) for i in p], seed) for p in parts]
+    done = executor.map(tasks, arrived)
     return [r for results in done for r in results]
 
 
-def _start(exp, setup):
+def _start(exp: Experiment, setup):
     executor = get_registry().create("executors", exp.executor)
     executor.start(setup)
     return executor
 
 
 def optimize(
-    exp, run_dir: Path, *, policy: str | None = None, resume: bool = False, progress=None
+    exp: Experiment,
+    run_dir: Path,
+    *,
+    policy: str | None = None,
+    resume: bool = False,
+    progress=None,
 ) -> dict:
     folder = RunFolder(run_dir)
     config = run_config(exp)
@@ -118,7 +125,8 @@ def optimize(
     recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}
     executor = _start(exp, setup)
     try:
-        return _loop(exp, folder, optimizer, executor, pol, recorded, progress)
+        with folder.logging_to():
+            return _loop(exp, folder, optimizer, executor, pol, recorded, progress)
     except ReplayError:
         raise
     except UserError as exc:  # lost workers, a full disk: the run can go on from here
@@ -134,7 +142,7 @@ class ReplayError(UserError):
     """The recorded evaluations do not match what the optimiser asks now."""
 
 
-def _loop(exp, folder, optimizer, executor, pol, recorded, progress) -> dict:
+def _loop(exp: Experiment, folder, optimizer, executor, pol, recorded, progress) -> dict:
     start = time.perf_counter()
     generations = exp.optimizer.generations
     history: list[dict] = []
@@ -192,7 +200,7 @@ def _loop(exp, folder, optimizer, executor, pol, recorded, progress) -> dict:
     return summary
 
 
-def _summary(exp, folder, executor, history, policy) -> dict:
+def _summary(exp: Experiment, folder, executor, history, policy) -> dict:
     nominal = folder.read_json("nominal.json", derived=True)
     nominal_design = [d.nominal for d in exp.robot.design]
     if nominal is None or nominal["design"] != nominal_design:
@@ -223,7 +231,7 @@ def _summary(exp, folder, executor, history, policy) -> dict:
 
 
 def costmap(
-    exp,
+    exp: Experiment,
     run_dir: Path,
     grid: tuple[int, int],
     *,

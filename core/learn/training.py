@@ -242,6 +242,8 @@ def train(exp: Experiment, run_dir: Path, resume: dict | None = None, progress=N
     log = log_path.open("a")
     total = exp.training.iterations
     start, first = time.perf_counter(), run.iteration
+    logging_to = folder.logging_to()
+    logging_to.__enter__()
     try:
         while run.iteration < total:
             t0 = time.perf_counter()
@@ -271,4 +273,5 @@ def train(exp: Experiment, run_dir: Path, resume: dict | None = None, progress=N
     finally:
         writer.close()
         log.close()
+        logging_to.__exit__(None, None, None)
     return folder.last_checkpoint

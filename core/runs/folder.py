@@ -8,7 +8,9 @@ evaluation it recorded. A truncated last line (a kill mid-write) is dropped on r
 
 from __future__ import annotations
 
+import contextlib
 import json
+import logging
 import os
 import pickle
 import time
@@ -16,8 +18,8 @@ from pathlib import Path
 
 import yaml
 
-from legforge.runs.atomic import atomic_write_bytes
 from legforge.api.errors import UserError
+from legforge.runs.atomic import atomic_write_bytes
 
 
 class RunFolder:
@@ -63,6 +65,24 @@ class RunFolder:
         except OSError as exc:
             raise UserError(f"cannot write the run folder {self.path}: {exc.strerror}.") from None
         self.write_config(config)
+
+    @contextlib.contextmanager
+    def logging_to(self):
+        """While the block runs, legforge's log (MuJoCo's warnings among it) is appended to
+        ``legforge.log`` in the folder."""
+        try:
+            handler = logging.FileHandler(self.path / "legforge.log")
+        except OSError:  # a read-only folder: the run's own errors say so where they matter
+            yield
+            return
+        handler.setFormatter(logging.Formatter("%(asctime)s %(name)s %(levelname)s %(message)s"))
+        logger = logging.getLogger("legforge")
+        logger.addHandler(handler)
+        try:
+            yield
+        finally:
+            logger.removeHandler(handler)
+            handler.close()
 
     def write_config(self, config: dict) -> None:
         self.write_text("config.yaml", yaml.safe_dump(config, sort_keys=False))

@@ -1,15 +1,9 @@
 """Built-in costs (DESIGN.md, Design optimisation): plain functions of per-step signals.
 
-Signals are arrays shaped ``(steps, num_envs, ...)`` as the environment records them:
-
-- ``vel_error_mps``: ``e_v = |v_xy_cmd - v_xy|``, ``(steps, envs)``
-- ``yaw_rate_error_rad_s``: ``e_w = |w_z_cmd - w_z|``, ``(steps, envs)``
-- ``joint_torque_nm``: ``(steps, envs, joints)``
-- ``joint_speed_rad_s``: ``(steps, envs, joints)``
-- ``base_speed_mps``: horizontal base speed ``|v_xy|``, ``(steps, envs)``
-- ``total_mass_kg``: ``(envs,)``
-
-Each function returns one cost per environment, ``(envs,)``; lower is better.
+Each objective names the signals it reads (``signals``), from the vocabulary
+``legforge.api.signals.SIGNALS`` (names, units, shapes): arrays ``(steps, num_envs, ...)``
+as a rollout records them, ``total_mass_kg`` per environment. Each returns one cost per
+environment, ``(envs,)``; lower is better.
 """
 
 from __future__ import annotations

@@ -2,6 +2,7 @@ import json
 import os
 import sys
 
+import numpy as np
 import pytest
 
 from legforge import api, hookimpl
@@ -9,7 +10,7 @@ from legforge.api.errors import PluginError
 from legforge.api.registry import KINDS, Registry, get_registry
 from legforge.testing import check_plugin
 
-from .conftest import run_cli
+from ..conftest import run_cli
 
 BUILTINS = {
     "robots": {"custom_quadruped", "anymal_b"},
@@ -22,7 +23,8 @@ BUILTINS = {
     "terrains": {"flat", "hills", "steps"},
     "objectives": {"C_v", "C_tau", "C_p", "mcot", "torque", "power"},
     "optimizers": {"cmaes", "nevergrad", "grid"},
-    "executors": {"local"},
+    "executors": {"local", "process", "ray"},
+    "trainers": {"specialised", "naive", "fomaml"},
 }
 
 
@@ -107,3 +109,41 @@ def test_env_var_restricts_loading():
 def test_module_runs_as_script():
     assert sys.executable  # the CLI helper uses `python -m legforge.cli`
     assert run_cli("--help").returncode == 0
+
+
+def test_check_plugin_steps_a_robot_and_names_what_its_contract_misses():
+    from legforge.api import Leg
+    from legforge.plugins.robots.robots import CustomQuadruped
+
+    class NoFeet(CustomQuadruped):
+        """A quadruped whose legs name feet the spec does not have."""
+
+        name = "no_feet"
+        legs = tuple(
+            Leg(**{**leg.__dict__, "foot_body": f"{leg.name}_PAW"}) for leg in CustomQuadruped.legs
+        )
+
+    with pytest.raises(AssertionError, match="leg LF: no body named 'LF_PAW'"):
+        check_plugin(NoFeet)
+
+    class OddGains(CustomQuadruped):
+        """A quadruped with a gain per leg rather than per joint."""
+
+        name = "odd_gains"
+
+        def pd_gains(self, model):
+            return np.full(4, 80.0), 2.0
+
+    with pytest.raises(AssertionError, match=r"pd_gains\(\) gives a gain of shape \(4,\)"):
+        check_plugin(OddGains)
+
+    class NoStance(CustomQuadruped):
+        """A quadruped whose stance is not a number: the environment cannot stand it up."""
+
+        name = "no_stance"
+
+        def default_joint_pos(self):
+            return np.full(12, np.nan)
+
+    with pytest.raises(AssertionError, match="diverged or gave non-finite|fails with this robot"):
+        check_plugin(NoStance)

@@ -5,7 +5,7 @@ import pytest
 from legforge.api.errors import ExperimentError
 from legforge.config.loader import load_experiment
 
-from .conftest import EXAMPLES, VALID, run_cli
+from ..conftest import EXAMPLES, VALID, run_cli
 
 
 def test_valid_file_resolves_design_defaults(write_yaml):

@@ -11,7 +11,7 @@ from legforge.config.loader import load_experiment
 from legforge.design.optimization import _evaluator
 from legforge.plugins import objectives as obj
 
-from .conftest import TRAIN, run_cli
+from ..conftest import TRAIN, run_cli
 
 
 @pytest.fixture

@@ -14,7 +14,7 @@ from legforge.api.errors import ExperimentError
 from legforge.config.loader import load_experiment
 from legforge.config.schema import ExperimentBase
 
-from .conftest import EXAMPLES
+from ..conftest import EXAMPLES
 
 SOURCES = [
     EXAMPLES / "quickstart.yaml",

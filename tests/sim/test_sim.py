@@ -6,6 +6,7 @@ import pytest
 import torch
 
 from legforge.api.registry import get_registry
+from legforge.api.signals import SIGNALS
 from legforge.config.schema import CommandRanges
 from legforge.plugins.robots.quadruped import LEGS
 from legforge.sim.builders import robot_dims
@@ -14,7 +15,7 @@ from legforge.sim.factory import ModelFactory, describe
 from legforge.sim.gait import LegGeometry
 from legforge.sim.terrain_field import TerrainField
 
-from .conftest import run_cli
+from ..conftest import run_cli
 
 
 def factory(robot="custom_quadruped", terrain="flat", difficulty=0.5, seed=0):
@@ -36,8 +37,8 @@ def design(f, **values):
 )
 def test_length_scale_scales_length_and_mass(param, key, mass_key):
     f = factory()
-    nominal = describe(f.model(f.nominal))
-    scaled = describe(f.model(design(f, **{param: 1.3})))
+    nominal = describe(f.model(f.nominal), f.robot)
+    scaled = describe(f.model(design(f, **{param: 1.3})), f.robot)
     for leg in LEGS:
         assert scaled["legs"][leg][key] == pytest.approx(1.3 * nominal["legs"][leg][key])
         assert scaled["legs"][leg][mass_key] == pytest.approx(1.3 * nominal["legs"][leg][mass_key])
@@ -51,8 +52,8 @@ def test_length_scale_scales_length_and_mass(param, key, mass_key):
 
 def test_gear_ratio_scales_torque_speed_and_armature():
     f = factory()
-    g0 = describe(f.model(f.nominal))["joints"]
-    g = describe(f.model(design(f, knee_gear_ratio=10.0, hip_gear_ratio=7.0)))["joints"]
+    g0 = describe(f.model(f.nominal), f.robot)["joints"]
+    g = describe(f.model(design(f, knee_gear_ratio=10.0, hip_gear_ratio=7.0)), f.robot)["joints"]
     assert g0["LF_KFE"]["torque_limit_nm"] == pytest.approx(80.0)
     assert g0["LF_KFE"]["speed_limit_rad_s"] == pytest.approx(7.5)
     for joint, new, old in (("LF_KFE", 10.0, 8.0), ("RH_HFE", 7.0, 5.6), ("LH_HAA", 7.0, 5.6)):
@@ -85,7 +86,7 @@ def test_presets_order_difficulty():
 def test_ik_follows_the_design_link_lengths():
     f = factory()
     m = f.model(design(f, thigh_length_scale=1.3, shank_length_scale=0.7))
-    legs = LegGeometry.from_models([m])
+    legs = LegGeometry.from_models([m], f.robot.legs)
     rng = np.random.default_rng(0)
     q = np.array([0.1, 0.5, -1.0, -0.1, 0.3, -0.7, 0.2, -0.4, 0.9, 0.0, -0.6, 1.1])
     q = (q + rng.uniform(-0.2, 0.2, 12)).reshape(1, 4, 3)
@@ -145,7 +146,7 @@ def test_diverging_simulation_is_reset_and_counted():
 def test_base_on_the_ground_is_a_fall():
     env = make_env()
     env.qpos[0, 2] = 0.12  # base box on the floor
-    env.batch.forward()
+    env.backend.forward()
     _, _, done, extras = env.step(torch.zeros(8, env.num_actions))
     assert done[0] == 1.0 and extras["fell"][0] and extras["time_outs"][0] == 0.0
     assert not extras["fell"][1:].any()
@@ -183,12 +184,24 @@ def test_random_policy_on_eight_designs():
         assert np.isfinite(s[key]).all()
     limits = env.limits[:, 0]  # torque limits follow each env's knee gear
     assert len(np.unique(np.round(limits[:, 2], 6))) == 3
+    # the signals are the declared vocabulary, each with its declared shape
+    assert set(env.signals) == set(SIGNALS)
+    for name, signal in SIGNALS.items():
+        ndim = {"(steps, envs)": 1, "(steps, envs, joints)": 2, "(envs,)": 1}[signal.shape]
+        assert np.ndim(env.signals[name]) == ndim, name
 
 
 def test_out_of_bounds_design_is_refused():
     f = factory()
     with pytest.raises(Exception, match=r"thigh_length_scale = 1.6 is outside its bounds"):
-        f.model(design(f, thigh_length_scale=1.6))
+        f.spec(design(f, thigh_length_scale=1.6))
+    with pytest.raises(Exception, match=r"shank_length_scale = 0.5 is outside its bounds"):
+        BatchEnv(
+            f,
+            2,
+            commands=CommandRanges(),
+            designs=np.tile(design(f, shank_length_scale=0.5), (2, 1)),
+        )
 
 
 def test_describe_cli_json():

@@ -17,7 +17,7 @@ from legforge.learn.training import TrainingRun, open_run, train
 from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
-from .conftest import EXAMPLES, run_cli
+from ..conftest import EXAMPLES, run_cli
 
 TINY = {
     "robot": {
@@ -358,3 +358,32 @@ def test_cut_episodes_do_not_move_the_curriculum_and_meta_draws_rows(tiny, tmp_p
     assert np.all(env.level == 4)
     meta = TrainingRun(with_algorithm(exp, "meta"), tmp_path / "meta").env
     assert not meta.curriculum and len(np.unique(meta.level)) > 3  # uniform over rows
+
+
+def test_legacy_experiments_and_checkpoints_migrate_to_training_algorithms(tiny, tmp_path):
+    """Files and checkpoints from before training algorithms were plugins (training.mode,
+    training.meta) load as today's training.type, and such a run resumes."""
+    path, exp = tiny()
+    run_dir, _ = open_run(with_algorithm(exp, "meta"), path, tmp_path / "run", None)
+    train(with_algorithm(exp, "meta"), run_dir)
+    payload = load_checkpoint(run_dir)
+    legacy = dict(payload["experiment"])
+    training = {k: v for k, v in legacy["training"].items() if k not in ("type", "meta_batch")}
+    meta = {"meta_batch": 2, "inner_steps": 1, "first_order": True}
+    legacy["training"] = {**training, "mode": "meta", "meta": meta}
+    payload = {**payload, "experiment": legacy, "mode": "meta"}
+    del payload["algorithm"], payload["path"]
+    torch.save(payload, run_dir / "checkpoints" / "last.pt")
+    old = load_policy(run_dir).experiment
+    assert old.training.type == "fomaml" and old.training.meta_batch == 2
+    legacy_file = tmp_path / "legacy.yaml"
+    legacy_file.write_text(yaml.safe_dump({**TINY, "training": legacy["training"]}))
+    longer = with_algorithm(load_experiment(legacy_file), "meta")
+    longer = longer.model_validate(
+        {**longer.model_dump(), "training": {**longer.training.model_dump(), "iterations": 3}}
+    )
+    _, resumed = open_run(longer, legacy_file, None, run_dir)
+    train(longer, run_dir, resume=resumed)
+    assert load_checkpoint(run_dir)["iteration"] == 3
+    with pytest.raises(UserError, match="trains with 'fomaml', not 'naive'"):
+        open_run(with_algorithm(longer, "naive"), legacy_file, None, run_dir)

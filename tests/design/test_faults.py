@@ -23,7 +23,7 @@ from legforge.design.generation import WORST_COST, GenerationEvaluator
 from legforge.design.optimization import optimize
 from legforge.testing import KillWorker
 
-from .conftest import TRAIN, run_cli
+from ..conftest import TRAIN, run_cli
 
 EXECUTORS = {
     "process": {"type": "process", "workers": 2},

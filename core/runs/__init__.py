@@ -1,0 +1,1 @@
+"""``legforge.runs``: run folders (naming, config, resume checks) and atomic writes."""

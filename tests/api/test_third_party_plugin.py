@@ -1,0 +1,180 @@
+"""A separate plugin package, pip-installed for real, extends legforge."""
+
+import json
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from ..conftest import VALID, run_cli
+
+PYPROJECT = """\
+[build-system]
+requires = ["setuptools>=68"]
+build-backend = "setuptools.build_meta"
+
+[project]
+name = "legforge-footscale"
+version = "0.0.1"
+
+[project.entry-points.legforge]
+footscale = "legforge_footscale"
+"""
+
+MODULE = '''\
+"""A third-party design parameter: the foot sphere radius."""
+
+from legforge import hookimpl
+from legforge.api import DesignParameter
+
+LEGS = ("LF", "RF", "LH", "RH")
+
+
+class FootRadiusScale(DesignParameter):
+    """Foot sphere radius times this scale."""
+
+    name = "foot_radius_scale"
+
+    def apply(self, spec, robot, value):
+        for leg in LEGS:
+            geom = spec.geom(f"{leg}_foot")
+            geom.size = [geom.size[0] * value, 0, 0]
+
+
+@hookimpl
+def register_design_parameters(register):
+    register(FootRadiusScale)
+'''
+
+
+def pip(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "pip", *args], capture_output=True, text=True, timeout=600
+    )
+
+
+def install(tmp_path, dist: str, module: str, source: str):
+    pkg = tmp_path / dist
+    pkg.mkdir()
+    pyproject = PYPROJECT.replace("legforge-footscale", dist).replace("legforge_footscale", module)
+    (pkg / "pyproject.toml").write_text(pyproject.replace("footscale = ", f"{module} = "))
+    (pkg / f"{module}.py").write_text(source)
+    result = pip("install", "--no-deps", "--no-build-isolation", "--quiet", str(pkg))
+    assert result.returncode == 0, result.stderr
+
+
+def uninstall(dist: str):
+    result = pip("uninstall", "--yes", "--quiet", dist)
+    assert result.returncode == 0, result.stderr
+
+
+@pytest.fixture
+def installed_plugin(tmp_path):
+    install(tmp_path, "legforge-footscale", "legforge_footscale", MODULE)
+    yield
+    uninstall("legforge-footscale")
+
+
+TRAINER = '''\
+"""A third-party training algorithm: plain PPO, several updates per iteration."""
+
+from pydantic import Field
+
+from legforge import hookimpl
+from legforge.api import PluginConfig, TrainingAlgorithm
+from legforge.learn.rollout import Stats
+
+
+class RepeatedConfig(PluginConfig):
+    repeats: int = Field(2, ge=1, description="PPO iterations per training iteration.")
+
+
+class RepeatedPPO(TrainingAlgorithm):
+    """PPO on the nominal design, several rollouts and updates per iteration."""
+
+    name = "repeated_ppo"
+    Config = RepeatedConfig
+
+    def iteration(self, run):
+        total = Stats()
+        for _ in range(self.config.repeats):
+            total.add(run.learner.iteration())
+        return total.mean_over(self.config.repeats)
+
+
+@hookimpl
+def register_trainers(register):
+    register(RepeatedPPO)
+'''
+
+
+@pytest.fixture
+def installed_trainer(tmp_path):
+    install(tmp_path, "legforge-repeated", "legforge_repeated", TRAINER)
+    yield
+    uninstall("legforge-repeated")
+
+
+def test_pip_installed_training_algorithm_trains(installed_trainer, write_yaml, tmp_path):
+    listing = json.loads(run_cli("plugins", "--json").stdout)
+    rows = {row["name"]: row for row in listing["trainers"]}
+    assert rows["repeated_ppo"]["distribution"] == "legforge-repeated"
+    assert {"specialised", "naive", "fomaml"} <= set(rows)
+    tiny = (
+        "training: {type: repeated_ppo, repeats: 3, iterations: 1, num_envs: 8, "
+        "steps_per_env: 4, num_mini_batches: 1, num_learning_epochs: 1, hidden_dims: [8]}\n"
+    )
+    path = write_yaml(
+        VALID.replace("terrain: {type: hills, preset: mid}", "terrain: {type: flat}") + tiny
+    )
+    result = run_cli("train", path, "--out", tmp_path / "run")
+    assert result.returncode == 0, result.stderr
+    row = json.loads((tmp_path / "run" / "train.jsonl").read_text())
+    assert row["iteration"] == 1 and row["samples"] == 3 * 8 * 4  # three rollouts of 8 x 4
+    bad = write_yaml(VALID + "training: {type: repeated_ppo, repeats: 0}\n", "bad.yaml")
+    result = run_cli("validate", bad)
+    assert result.returncode == 2 and "training.repeats" in result.stderr
+    check = textwrap.dedent("""
+        from legforge_repeated import RepeatedPPO
+        from legforge.testing import check_plugin
+        check_plugin(RepeatedPPO)
+        print("contract ok")
+    """)
+    result = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True)
+    assert result.returncode == 0 and "contract ok" in result.stdout, result.stderr
+
+
+def test_pip_installed_plugin_is_listed_and_validates(installed_plugin, write_yaml):
+    listing = json.loads(run_cli("plugins", "--json").stdout)
+    rows = {row["name"]: row for row in listing["design_parameters"]}
+    assert rows["foot_radius_scale"]["distribution"] == "legforge-footscale"
+    assert rows["foot_radius_scale"]["description"] == "Foot sphere radius times this scale."
+
+    text = VALID.replace(
+        "    - type: shank_length_scale\n",
+        "    - type: shank_length_scale\n"
+        "    - {type: foot_radius_scale, low: 0.5, high: 2.0, nominal: 1.0}\n",
+    )
+    result = run_cli("validate", write_yaml(text))
+    assert result.returncode == 0, result.stderr
+    assert "foot_radius_scale [0.5, 2]" in result.stdout
+
+    # the robot declares no default for it, so bounds are required
+    bare = VALID.replace("    - type: shank_length_scale\n", "    - type: foot_radius_scale\n")
+    result = run_cli("validate", write_yaml(bare, "bare.yaml"))
+    assert result.returncode == 2 and "set low, high and nominal" in result.stderr
+
+    check = textwrap.dedent("""
+        from legforge_footscale import FootRadiusScale
+        from legforge.testing import check_plugin
+        check_plugin(FootRadiusScale)
+        print("contract ok")
+    """)
+    result = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True)
+    assert result.returncode == 0 and "contract ok" in result.stdout, result.stderr
+
+
+def test_plugin_is_gone_after_uninstall():
+    listing = json.loads(run_cli("plugins", "--json").stdout)
+    assert "foot_radius_scale" not in {row["name"] for row in listing["design_parameters"]}

@@ -1,0 +1,58 @@
+"""The architecture as contracts (pyproject's [tool.importlinter]), and module sizes."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from .conftest import ROOT
+
+LINT = Path(sys.executable).parent / "lint-imports"
+
+
+def _tree(tmp_path) -> Path:
+    """The import package as it installs (plugins/ inside legforge/), for the import graph:
+    the editable install maps legforge.plugins from another folder, which the graph builder
+    cannot walk."""
+    tree = tmp_path / "tree"
+    shutil.copytree(ROOT / "core", tree / "legforge", ignore=shutil.ignore_patterns("*.pt"))
+    shutil.copytree(ROOT / "plugins", tree / "legforge" / "plugins")
+    return tree
+
+
+def _lint(tree: Path, tmp_path) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [str(LINT), str(ROOT / "pyproject.toml"), "--no-cache"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env={"PYTHONPATH": str(tree), "PATH": "/usr/bin:/bin"},
+        timeout=120,
+    )
+
+
+def test_the_layering_contracts_hold(tmp_path):
+    r = _lint(_tree(tmp_path), tmp_path)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "3 kept, 0 broken" in r.stdout
+
+
+def test_the_contracts_catch_core_importing_a_plugin_and_a_layer_upwards(tmp_path):
+    tree = _tree(tmp_path)
+    env = tree / "legforge" / "sim" / "env.py"
+    env.write_text(env.read_text() + "\nimport legforge.plugins.robots  # noqa\n")
+    factory = tree / "legforge" / "api" / "registry.py"
+    factory.write_text(factory.read_text() + "\nimport legforge.learn.ppo  # noqa\n")
+    r = _lint(tree, tmp_path)
+    assert r.returncode != 0
+    assert "1 kept, 2 broken" in r.stdout, r.stdout
+
+
+def test_no_source_module_over_400_lines():
+    long = {
+        str(p.relative_to(ROOT)): n
+        for folder in ("core", "plugins")
+        for p in (ROOT / folder).rglob("*.py")
+        if (n := len(p.read_text().splitlines())) > 400
+    }
+    assert not long, long
