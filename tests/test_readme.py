@@ -4,6 +4,7 @@ Each shown block is compared with a fresh run after normalising what depends on 
 machine: elapsed times and ETAs, the run folder's path, line wrapping.
 """
 
+import os
 import re
 
 from .conftest import EXAMPLES, ROOT, VALID, run_cli
@@ -27,7 +28,8 @@ def normalise(text: str, run_dir: str = "") -> str:
 
 def test_readme_quickstart_output_is_what_the_quickstart_prints(tmp_path):
     out = tmp_path / "quickstart"
-    r = run_cli("run", EXAMPLES / "quickstart.yaml", "--out", out)
+    wide = {**os.environ, "COLUMNS": "400"}  # no wrapping inside the (long) temporary path
+    r = run_cli("run", EXAMPLES / "quickstart.yaml", "--out", out, env=wide)
     assert r.returncode == 0, r.stderr
     shown = block_after("Its real output")
     assert normalise(r.stdout, str(out)) == normalise(shown, "/root/legforge-runs/quickstart"), (
