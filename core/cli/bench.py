@@ -22,7 +22,7 @@ def bench_env_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """BatchEnv steps/s with random actions vs the raw physics rate of the same batch."""
-    from legforge.bench import bench_env
+    from legforge.bench.speed import bench_env
 
     def show(row):
         if not as_json:
@@ -64,7 +64,7 @@ def bench_train_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """Training samples/s (naive, meta) split into sim / policy / update; one adaptation's time."""
-    from legforge.bench import bench_train
+    from legforge.bench.speed import bench_train
     from legforge.config.schema import experiment_model
 
     if file is not None:
@@ -115,7 +115,7 @@ def bench_optimize_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """Wall time per candidate (sim / policy / PPO update), floor, full-run extrapolation."""
-    from legforge.bench import bench_optimize
+    from legforge.bench.speed import bench_optimize
 
     exp = experiment_file(file)
     try:
@@ -150,7 +150,7 @@ def bench_executors_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """A generation on local, process and ray executors: time, overhead, same costs."""
-    from legforge.bench import bench_executors
+    from legforge.bench.speed import bench_executors
 
     exp = experiment_file(file)
 
@@ -191,5 +191,53 @@ def bench_executors_cmd(
         console.print(
             f"  {row['executor']:8s} x{row['workers']}: {row['speedup_vs_local']:.2f}x local"
             f"{extra}, same costs: {'yes' if row['same_costs_as_local'] else 'NO'}",
+            highlight=False,
+        )
+
+
+@bench_app.command("learn")
+def bench_learn_cmd(
+    file: Path = typer.Argument(..., help="Experiment file whose training section is the recipe."),
+    samples: int = typer.Option(10_000_000, help="Training samples to run from scratch."),
+    points: int = typer.Option(10, help="Evenly spaced points of the curve that are scored."),
+    episodes: int = typer.Option(32, help="Episodes scored at each point (nominal design)."),
+    seconds: float = typer.Option(10.0, help="Episode length when scoring, s."),
+    png: Path = typer.Option(None, help="Write the learning curve to this PNG."),
+    out: Path = typer.Option(None, help="Keep the trained policy in this run folder."),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """A training recipe's learning curve: tracking errors and falls against samples and time."""
+    from legforge.bench.learn import bench_learn
+
+    exp = experiment_file(file)
+    if samples < 1 or points < 1 or episodes < 1 or seconds <= 0:
+        fail(UserError("--samples, --points and --episodes must be positive, --seconds too."))
+
+    def show(row):
+        if not as_json:
+            steady = row["steady_vel_error_mps"]
+            console.print(
+                f"{row['samples']:>11,d} samples, {row['train_wall_s']:7.0f} s: reward "
+                f"{row['mean_reward']:.3f}, vel error {row['vel_error_mps']:.3f} m/s, steady "
+                f"{'-' if steady is None else f'{steady:.3f}'} m/s, yaw "
+                f"{row['yaw_rate_error_rad_s']:.3f} rad/s, falls {row['fall_rate']:.0%}",
+                highlight=False,
+            )
+
+    try:
+        result = bench_learn(exp, samples, points, episodes, seconds, png, out, progress=show)
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(result, indent=2))
+        return
+    for threshold, hit in result["reached_steady_error_mps"].items():
+        console.print(
+            f"steady error <= {threshold} m/s: "
+            + (
+                f"{hit['samples']:,d} samples, {hit['train_wall_s']:.0f} s"
+                if hit
+                else "not reached"
+            ),
             highlight=False,
         )

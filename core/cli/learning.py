@@ -73,13 +73,27 @@ def evaluate(
     if as_json:
         typer.echo(json.dumps(result, indent=2))
         return
-    table = Table("policy", "mean reward", "vel error m/s", "fall rate", title=result["policy"])
+    table = Table(
+        "policy",
+        "mean reward",
+        "vel error m/s",
+        "steady vel error m/s",
+        "yaw-rate error rad/s",
+        "fall rate",
+        title=result["policy"],
+    )
     rows = [("as trained", result)]
     if "adapted" in result:
         rows.append((f"adapted ({adapt} updates)", result["adapted"]))
     for label, r in rows:
+        steady = r["steady_vel_error_mps"]
         table.add_row(
-            label, f"{r['mean_reward']:.3f}", f"{r['vel_error_mps']:.3f}", f"{r['fall_rate']:.1%}"
+            label,
+            f"{r['mean_reward']:.3f}",
+            f"{r['vel_error_mps']:.3f}",
+            "-" if steady is None else f"{steady:.3f}",
+            f"{r['yaw_rate_error_rad_s']:.3f}",
+            f"{r['fall_rate']:.1%}",
         )
     console.print(table)
 

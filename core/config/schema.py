@@ -49,6 +49,17 @@ class TrainingConfig(Section):
     num_learning_epochs: int = Field(5, ge=1, description="PPO epochs per update (ours).")
     hidden_dims: list[int] = Field([256, 128, 64], description="MLP hidden sizes (actor, critic).")
     init_noise_std: float = Field(1.0, gt=0, description="Initial action standard deviation.")
+    schedule: Literal["fixed", "adaptive"] = Field(
+        "fixed",
+        description="Adam step: fixed (the paper's) or rsl-rl's adaptive schedule, which moves "
+        "the step to keep each update's KL divergence near desired_kl.",
+    )
+    desired_kl: float = Field(0.01, gt=0, description="KL target of the adaptive schedule.")
+    precision: Literal["fp32", "bf16"] = Field(
+        "fp32",
+        description="PPO update arithmetic: fp32, or bf16 autocast (rsl-rl's mixed precision; "
+        "fp32 master weights), faster on CPUs with AMX or AVX-512 bf16.",
+    )
     commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
     checkpoint_every: int = Field(50, ge=1, description="Iterations between checkpoints.")
     init_policy: str | None = Field(
@@ -57,6 +68,58 @@ class TrainingConfig(Section):
         "run folder) instead of random weights: a fine-tune, e.g. onto more terrains.",
     )
     device: str = Field("auto", description="Torch device: auto (CUDA if present), cpu, cuda.")
+
+
+ENVIRONMENT_PRESETS: dict[str, dict[str, float]] = {
+    # the paper's action scaling (Lee et al. 2020's generator) and tracking kernels
+    "paper": {
+        "frequency_scale_hz": 1.0,
+        "residual_scale_m": 0.05,
+        "linear_tracking_k": 1.5,
+        "yaw_tracking_k": 2.0,
+    },
+    # ../shared/LEARNING-PILOT.md: finer frequency steps, larger residuals, kernels that pay
+    # 70% (not 87%) at 0.3 m/s error; 0.33 m/s after 5M samples where paper took 20M
+    "sharp": {
+        "frequency_scale_hz": 0.3,
+        "residual_scale_m": 0.1,
+        "linear_tracking_k": 4.0,
+        "yaw_tracking_k": 4.0,
+    },
+}
+
+
+class EnvironmentConfig(Section):
+    """The policy's MDP where it departs from fixed choices: action scaling, tracking kernels.
+
+    A policy is trained and scored under one environment: optimisation, evaluation and
+    adaptation take this section from the policy's checkpoint. ``preset`` fills every key
+    (``paper``: the paper's; ``sharp``: the learning pilot's), a key given beside it wins.
+    """
+
+    preset: Literal["paper", "sharp"] = Field(
+        "paper", description="Named settings: paper (the paper's) or sharp (the pilot's)."
+    )
+    frequency_scale_hz: float = Field(
+        1.0, gt=0, description="Gait frequency offset per unit of policy output, Hz."
+    )
+    residual_scale_m: float = Field(
+        0.05, gt=0, description="Foot position residual per unit of policy output, m."
+    )
+    linear_tracking_k: float = Field(
+        1.5, gt=0, description="r_v = exp(-k |v_xy_cmd - v_xy|^2), k in (m/s)^-2."
+    )
+    yaw_tracking_k: float = Field(
+        2.0, gt=0, description="r_w = exp(-k (w_z_cmd - w_z)^2), k in (rad/s)^-2."
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _preset(cls, data: Any) -> Any:
+        if not isinstance(data, dict):
+            return data
+        preset = data.get("preset", "paper")
+        return {**ENVIRONMENT_PRESETS.get(preset, {}), **data}
 
 
 class AdaptationConfig(Section):
@@ -114,6 +177,10 @@ class ExperimentBase(Section):
     seed: int = Field(0, description="Seed of every random draw of the run.")
     policy: str | None = Field(
         None, description="Policy checkpoint: a shipped policy's short name or a path."
+    )
+    environment: EnvironmentConfig = Field(
+        default_factory=EnvironmentConfig,
+        description="The policy's MDP: action scaling and tracking kernels (paper preset).",
     )
     adaptation: AdaptationConfig = Field(
         default_factory=AdaptationConfig, description="Adaptation to a candidate design."

@@ -27,10 +27,22 @@ from legforge.sim.env import BatchEnv
 def _scorer(exp: Experiment, cfg, seed):
     factory = model_factory(exp)
     env = BatchEnv(
-        factory, cfg.episodes, commands=exp.evaluation.commands, seed=seed, episode_s=cfg.seconds
+        factory,
+        cfg.episodes,
+        commands=exp.evaluation.commands,
+        seed=seed,
+        episode_s=cfg.seconds,
+        environment=exp.environment,
     )
     learner = Learner(env, exp.training, steps=1, device=resolve_device(exp.training.device))
-    adapter = Adapter(factory, exp.training, exp.adaptation, exp.evaluation.commands, seed=seed)
+    adapter = Adapter(
+        factory,
+        exp.training,
+        exp.adaptation,
+        exp.evaluation.commands,
+        seed=seed,
+        environment=exp.environment,
+    )
 
     def score(weights, design):
         learner.load(weights, optimizer=False)
@@ -47,6 +59,13 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
     for pol in (meta, naive):
         if pol.experiment.robot.type != exp.robot.type:
             raise UserError(f"compare: {pol.path} is a policy for {pol.experiment.robot.type}.")
+        if pol.experiment.environment != exp.environment:
+            raise UserError(
+                f"compare: {pol.path} was trained under environment "
+                f"{pol.experiment.environment.model_dump()}, not this file's "
+                f"{exp.environment.model_dump()}; policies are compared under the MDP they "
+                "were trained in: set the file's environment section to theirs."
+            )
     factory, score, adapter = _scorer(exp, cfg, exp.seed)
     if len(factory.dims) != 2:
         raise UserError("compare: the grid comparison needs a 2-D design space.")

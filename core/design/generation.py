@@ -73,6 +73,7 @@ class GenerationEvaluator:
             groups=count,
             designs=np.repeat(np.stack(designs), n, axis=0),
             nthread=self.nthread,
+            environment=self.exp.environment,
         )
         learners = make_learners(env, count, self.weights, self.exp.training, a, self.device)
         stats = adapt_together(env, learners, a.updates, seed, timing)

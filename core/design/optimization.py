@@ -17,6 +17,7 @@ import numpy as np
 
 from legforge.api.errors import UserError
 from legforge.api.registry import get_registry
+from legforge.config.overrides import override
 from legforge.config.schema import Experiment
 from legforge.design.generation import EvaluatorSetup, split
 from legforge.learn.policy import load_policy
@@ -73,6 +74,20 @@ def _setup(exp: Experiment, policy_name: str | None, objectives: list[dict] | No
         )
     if objectives is None:
         objectives = [exp.objective.model_dump(mode="json")]
+    # the policy's own MDP and networks: it is scored under what it was trained under
+    exp = override(
+        exp,
+        {
+            "environment": policy.experiment.environment.model_dump(mode="json"),
+            "training": {"hidden_dims": list(policy.experiment.training.hidden_dims)},
+            "robot": {  # the robot's own options (its gains), not the design space
+                k: v
+                for k, v in policy.experiment.robot.model_dump(mode="json").items()
+                if k not in ("design", "type")
+            },
+        },
+        f"policy {policy.path}",
+    )
     return EvaluatorSetup(exp.model_dump(mode="json"), policy.weights, objectives), policy
 
 

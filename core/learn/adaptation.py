@@ -17,6 +17,8 @@ from legforge.learn.ppo import Learner
 from legforge.learn.rollout import Cohort, Stats, Timing, Transition, rollout
 from legforge.sim.env import BatchEnv
 
+STEADY_AFTER_S = 1.0  # a command held this long is tracked in steady state (issue 15)
+
 
 class EnvSlice:
     """What rsl-rl's PPO needs to size itself: one candidate's share of the batch."""
@@ -91,10 +93,16 @@ class Adapter:
         seed: int = 0,
         device: str = "cpu",
         nthread: int = 0,
+        environment=None,
     ):
         self.seed, self.adaptation = seed, adaptation
         self.env = BatchEnv(
-            factory, adaptation.num_envs, commands=commands, seed=seed, nthread=nthread
+            factory,
+            adaptation.num_envs,
+            commands=commands,
+            seed=seed,
+            nthread=nthread,
+            environment=environment,
         )
         self.learner = Learner(
             self.env, training, adaptation.steps_per_env, adaptation.learning_rate, device
@@ -122,22 +130,38 @@ def evaluate_policy(
     env.set_designs(np.tile(np.asarray(design, float), (n, 1)))
     alive = np.ones(n, dtype=bool)
     fell = np.zeros(n, dtype=bool)
-    reward_sum, vel_sum, steps = np.zeros(n), np.zeros(n), np.zeros(n)
+    sums = {k: np.zeros(n) for k in ("reward", "vel", "yaw", "steps", "steady", "steady_steps")}
+    held = np.zeros(n)  # how long the command scored at this step had been held, s
+
+    def act(obs):
+        held[:] = env.commands.held_s(env.episode_length_buf.numpy()) + env.dt
+        return learner.alg.actor(obs)
 
     def observe(t: Transition) -> bool:
         nonlocal alive
-        reward_sum[:] += np.where(alive, t.rewards.numpy(), 0.0)
-        vel_sum[:] += np.where(alive, env.signals["vel_error_mps"], 0.0)
-        steps[:] += alive
+        vel = env.signals["vel_error_mps"]
+        steady = alive & (held >= STEADY_AFTER_S)
+        sums["reward"] += np.where(alive, t.rewards.numpy(), 0.0)
+        sums["vel"] += np.where(alive, vel, 0.0)
+        sums["yaw"] += np.where(alive, env.signals["yaw_rate_error_rad_s"], 0.0)
+        sums["steps"] += alive
+        sums["steady"] += np.where(steady, vel, 0.0)
+        sums["steady_steps"] += steady
         fell[:] |= alive & t.extras["fell"]
         alive = alive & ~t.dones.numpy().astype(bool)
         return bool(alive.any())
 
-    rollout(env, learner.alg.actor, max_steps, observe)
-    steps = np.maximum(steps, 1)
+    rollout(env, act, max_steps, observe)
+    steps = np.maximum(sums["steps"], 1)
+    steady_steps = sums["steady_steps"].sum()
     return {
-        "mean_reward": float((reward_sum / steps).mean()),
-        "vel_error_mps": float((vel_sum / steps).mean()),
+        "mean_reward": float((sums["reward"] / steps).mean()),
+        "vel_error_mps": float((sums["vel"] / steps).mean()),
+        # every step at least STEADY_AFTER_S after a command change, pooled over episodes
+        "steady_vel_error_mps": float(sums["steady"].sum() / steady_steps)
+        if steady_steps
+        else None,
+        "yaw_rate_error_rad_s": float((sums["yaw"] / steps).mean()),
         "fall_rate": float(fell.mean()),
         "episodes": int(n),
     }

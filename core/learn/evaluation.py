@@ -25,7 +25,14 @@ def evaluate_command(policy_name, robot, sets, terrain, adapt, episodes, seconds
     design = design_with(factory.dims, parse_sets(sets, factory.dims, exp.robot.type))
     device = resolve_device(exp.training.device)
     commands = exp.evaluation.commands
-    env = BatchEnv(factory, episodes, commands=commands, seed=seed, episode_s=seconds)
+    env = BatchEnv(
+        factory,
+        episodes,
+        commands=commands,
+        seed=seed,
+        episode_s=seconds,
+        environment=exp.environment,
+    )
     learner = Learner(env, exp.training, steps=1, device=device)
     learner.load(policy.weights, optimizer=False)
     max_steps = env.max_episode_length
@@ -39,7 +46,15 @@ def evaluate_command(policy_name, robot, sets, terrain, adapt, episodes, seconds
     if adapt > 0:
         adapted_exp = override(exp, {"adaptation": {"updates": adapt}}, f"--adapt {adapt}")
         adaptation = adapted_exp.adaptation
-        adapter = Adapter(factory, exp.training, adaptation, commands, seed=seed, device=device)
+        adapter = Adapter(
+            factory,
+            exp.training,
+            adaptation,
+            commands,
+            seed=seed,
+            device=device,
+            environment=exp.environment,
+        )
         adapted, stats = adapter.adapt(policy.weights, design)
         learner.load(adapted, optimizer=False)
         result["adapted"] = {

@@ -28,8 +28,10 @@ class Policy:
 
 def load_policy(name_or_path) -> Policy:
     payload = load_checkpoint(name_or_path)
+    # policies from before the environment section were all trained under the paper's
+    stored = {"environment": {"preset": "paper"}, **payload["experiment"]}
     try:
-        exp = experiment_model().model_validate(payload["experiment"])
+        exp = experiment_model().model_validate(stored)
     except ValidationError as exc:
         raise UserError(
             f"{payload['path']}: its experiment no longer validates with the installed plugins "

@@ -40,8 +40,9 @@ def ppo_config(training, steps: int, learning_rate: float | None = None) -> dict
             "entropy_coef": training.entropy_coef,
             "learning_rate": learning_rate or training.learning_rate,
             "max_grad_norm": 1.0,
-            "schedule": "fixed",  # the paper's fixed Adam step
-            "desired_kl": 0.01,
+            "schedule": training.schedule,  # fixed: the paper's Adam step
+            "desired_kl": training.desired_kl,
+            "use_mixed_precision": training.precision == "bf16",
         },
         "actor": {
             "class_name": "MLPModel",

@@ -57,6 +57,7 @@ def _frames(policy, design, seconds, command, width, height, fps, seed):
         seed=seed,
         designs=np.asarray(design)[None],
         episode_s=seconds + 1.0,
+        environment=exp.environment,
     )
     learner = Learner(env, exp.training, steps=1)
     learner.load(policy.weights, optimizer=False)

@@ -67,6 +67,7 @@ class TrainingRun:
             commands=t.commands,
             seed=exp.seed,
             curriculum=levels > 0 and not self.algorithm.cuts_episodes,
+            environment=exp.environment,
         )
         self.learner = Learner(self.env, t, t.steps_per_env, device=self.device)
         self.iteration = 0

@@ -22,6 +22,7 @@ import torch
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
+from legforge.config.schema import EnvironmentConfig
 from legforge.sim import gait, motors, observations, rewards, terminations
 from legforge.sim.backend import Backend
 from legforge.sim.commands import Commands
@@ -49,9 +50,11 @@ class BatchEnv(VecEnv):
         nthread: int = 0,
         friction_range: tuple[float, float] = (0.5, 1.25),
         friction_bins: int = 8,
+        environment=None,
         device: str = "cpu",
     ):
         self.factory, self.num_envs, self.robot = factory, num_envs, factory.robot
+        self.environment = environment if environment is not None else EnvironmentConfig()
         self.ground = factory.ground
         if num_envs % groups:
             raise ValueError(f"{num_envs} environments do not split into {groups} groups")
@@ -211,13 +214,13 @@ class BatchEnv(VecEnv):
     def _joint_targets(self, a: np.ndarray) -> np.ndarray:
         n, legs = self.num_envs, len(self.robot.legs)
         self.frequency = np.clip(
-            gait.BASE_FREQUENCY_HZ + gait.FREQUENCY_SCALE_HZ * a[:, :legs], 0.0, 4.0
+            gait.BASE_FREQUENCY_HZ + self.environment.frequency_scale_hz * a[:, :legs], 0.0, 4.0
         )
         self.phase = gait.advance(self.phase, self.frequency, self.dt)
         lift, self.swing = gait.foot_path(self.phase, self.clearance)
         target = self.stance.copy()
         target[..., 2] += lift
-        target += gait.RESIDUAL_SCALE_M * a[:, legs:].reshape(n, legs, 3)
+        target += self.environment.residual_scale_m * a[:, legs:].reshape(n, legs, 3)
         self.foot_target = target.reshape(n, -1)
         return self.geometry.inverse(target).reshape(n, -1)
 
@@ -243,7 +246,15 @@ class BatchEnv(VecEnv):
         state = robot_state(self)
         cmd = self.commands.cmd
         terms = rewards.reward_terms(
-            cmd, state, self.swing, self.foot_target, self.targets, self.q_des, prev_q_des, tau
+            cmd,
+            state,
+            self.swing,
+            self.foot_target,
+            self.targets,
+            self.q_des,
+            prev_q_des,
+            tau,
+            self.environment,
         )
         reward = rewards.total(terms)
         steps = self.episode_length_buf.numpy()

@@ -11,8 +11,6 @@ from __future__ import annotations
 import numpy as np
 
 BASE_FREQUENCY_HZ = 1.25  # our choice: a trot at 1.25 Hz, as in Lee et al. 2020
-FREQUENCY_SCALE_HZ = 1.0  # policy output 1 = +1 Hz
-RESIDUAL_SCALE_M = 0.05  # policy output 1 = 5 cm of foot residual
 CLEARANCE_SHARE = 0.12  # swing height as a share of (thigh + shank)
 
 

@@ -20,12 +20,14 @@ WEIGHTS = {
 }
 
 
-def linear_tracking(cmd_xy, v_xy):
-    return np.exp(-1.5 * np.sum((cmd_xy - v_xy) ** 2, axis=-1))
+def linear_tracking(cmd_xy, v_xy, k: float = 1.5):
+    """``exp(-k |cmd - v|^2)``; the paper's k is 1.5."""
+    return np.exp(-k * np.sum((cmd_xy - v_xy) ** 2, axis=-1))
 
 
-def yaw_tracking(cmd_wz, w_z):
-    return np.exp(-2.0 * (cmd_wz - w_z) ** 2)  # the paper prints no square; DESIGN.md adds it
+def yaw_tracking(cmd_wz, w_z, k: float = 2.0):
+    """``exp(-k (cmd - w)^2)``; the paper's k is 2.0 (it prints no square; DESIGN.md adds it)."""
+    return np.exp(-k * (cmd_wz - w_z) ** 2)
 
 
 def vertical_stability(v_z):
@@ -65,11 +67,14 @@ def total(terms: dict[str, np.ndarray]) -> np.ndarray:
     return sum(WEIGHTS[name] * value for name, value in terms.items())
 
 
-def reward_terms(cmd, state, swing, foot_target, targets, q_des, prev_q_des, tau) -> dict:
-    """Every term of one control step; ``targets (n, 2, joints)``: foot targets at t-1, t-2."""
+def reward_terms(
+    cmd, state, swing, foot_target, targets, q_des, prev_q_des, tau, environment
+) -> dict:
+    """Every term of one control step; ``targets (n, 2, joints)``: foot targets at t-1, t-2;
+    ``environment``: the kernels' sharpness (``EnvironmentConfig``)."""
     return {
-        "r_v": linear_tracking(cmd[:, :2], state["v_b"][:, :2]),
-        "r_w": yaw_tracking(cmd[:, 2], state["w_b"][:, 2]),
+        "r_v": linear_tracking(cmd[:, :2], state["v_b"][:, :2], environment.linear_tracking_k),
+        "r_w": yaw_tracking(cmd[:, 2], state["w_b"][:, 2], environment.yaw_tracking_k),
         "r_vstab": vertical_stability(state["v_b"][:, 2]),
         "r_wstab": roll_pitch_stability(state["w_b"][:, :2]),
         "r_fm": foot_clearance(swing, state["foot_contact"]),

@@ -6,11 +6,13 @@ figures, Vitruvio); each number says where it comes from.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import ClassVar, Literal
 
+import mujoco
 import numpy as np
+from pydantic import Field
 
-from legforge.api import DesignDefault, Robot
+from legforge.api import DesignDefault, PluginConfig, Robot
 from legforge.plugins.robots.quadruped import (
     GROUND_CONAFFINITY,
     QUADRUPED_LEGS,
@@ -100,9 +102,19 @@ LENGTH_SPACE = {
 }
 
 
+class QuadrupedConfig(PluginConfig):
+    pd_gains: Literal["fixed", "scaled"] = Field(
+        "fixed",
+        description="Joint PD gains: fixed (the robot's, for every design) or scaled with each "
+        "leg's length (kp and kd times thigh + shank over their nominal sum), so that a longer "
+        "leg's joints hold its larger gravity torques as stiffly.",
+    )
+
+
 class QuadrupedRobot(Robot):
     """Base of the built-in quadrupeds: a figures table turned into a spec."""
 
+    Config = QuadrupedConfig
     figures: ClassVar[QuadrupedFigures]
     legs = QUADRUPED_LEGS
     ground_conaffinity = GROUND_CONAFFINITY
@@ -113,8 +125,20 @@ class QuadrupedRobot(Robot):
     def default_joint_pos(self) -> np.ndarray:
         return default_pose(self.figures)
 
-    def pd_gains(self, model) -> tuple[float, float]:
-        return self.figures.kp_nm_rad, self.figures.kd_nms_rad  # the same for every design
+    def pd_gains(self, model) -> tuple[float, float] | tuple[np.ndarray, np.ndarray]:
+        kp, kd = self.figures.kp_nm_rad, self.figures.kd_nms_rad
+        if self.config.pd_gains == "fixed":
+            return kp, kd  # the same for every design
+        nominal = self.figures.thigh_length_m + self.figures.shank_length_m
+        scale = []
+        for leg in self.legs:  # the compiled design's own link lengths
+            shank = model.body_pos[
+                mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, leg.shank_body)
+            ]
+            foot = model.body_pos[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, leg.foot_body)]
+            scale += [(-shank[2] - foot[2]) / nominal] * len(leg.joints)
+        scale = np.array(scale)
+        return kp * scale, kd * scale
 
     @property
     def motor(self) -> Motor:

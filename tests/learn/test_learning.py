@@ -48,6 +48,8 @@ def tiny(tmp_path):
         data = json.loads(json.dumps(TINY))
         for key, value in changes.items():
             data[key] = {**data.get(key, {}), **value} if isinstance(value, dict) else value
+        if data["training"]["type"] != "fomaml":  # the MAML option only fomaml takes
+            data["training"].pop("meta_batch", None)
         path = tmp_path / "tiny.yaml"
         path.write_text(yaml.safe_dump(data))
         return path, load_experiment(path)
@@ -196,15 +198,17 @@ def test_evaluate_cli_json_and_bad_checkpoints(tiny, tmp_path):
         "--episodes",
         "8",
         "--seconds",
-        "1",
+        "2",
         "--adapt",
         "1",
         "--json",
     )
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
-    for key in ("mean_reward", "vel_error_mps", "fall_rate"):
-        assert key in out and key in out["adapted"]
+    keys = ("mean_reward", "vel_error_mps", "steady_vel_error_mps", "yaw_rate_error_rad_s")
+    for key in (*keys, "fall_rate"):
+        assert isinstance(out[key], float) and isinstance(out["adapted"][key], float), key
+    assert out["vel_error_mps"] > 0 and out["yaw_rate_error_rad_s"] > 0
     corrupt = tmp_path / "corrupt.pt"
     corrupt.write_bytes((run_dir / "checkpoints" / "last.pt").read_bytes()[:200])
     for bad in (corrupt, tmp_path / "missing.pt"):
@@ -387,3 +391,53 @@ def test_legacy_experiments_and_checkpoints_migrate_to_training_algorithms(tiny,
     assert load_checkpoint(run_dir)["iteration"] == 3
     with pytest.raises(UserError, match="trains with 'fomaml', not 'naive'"):
         open_run(with_algorithm(longer, "naive"), legacy_file, None, run_dir)
+
+
+def test_bench_learn_prints_a_learning_curve_and_keeps_the_policy(tiny, tmp_path):
+    path, _ = tiny(training={"type": "naive"}, environment={"preset": "sharp"})
+    png, out = tmp_path / "curve.png", tmp_path / "policy"
+    args = ("--samples", "576", "--points", "2", "--episodes", "4", "--seconds", "2")
+    r = run_cli("bench", "learn", path, *args, "--png", png, "--out", out, "--json")
+    assert r.returncode == 0, r.stderr
+    result = json.loads(r.stdout)
+    curve = result["curve"]
+    assert [row["samples"] for row in curve] == [288, 576]  # 24 envs x 12 steps an iteration
+    assert all(row["steady_vel_error_mps"] > 0 for row in curve)
+    assert set(result["reached_steady_error_mps"]) == {"0.2", "0.1"}
+    assert result["environment"]["frequency_scale_hz"] == 0.3  # the sharp preset
+    assert png.stat().st_size > 0 and load_checkpoint(out)["samples"] == 576
+
+
+def test_recipe_settings_reach_rsl_rl_and_the_environment(tiny, tmp_path):
+    from legforge.api.registry import get_registry
+
+    settings = {"schedule": "adaptive", "desired_kl": 0.02, "precision": "bf16"}
+    _, exp = tiny(
+        training={"type": "naive", **settings},
+        environment={"preset": "sharp", "yaw_tracking_k": 3.0},
+        robot={**TINY["robot"], "pd_gains": "scaled"},
+    )
+    run = TrainingRun(exp, tmp_path)
+    alg = run.learner.alg
+    assert (alg.schedule, alg.desired_kl, alg.use_mixed_precision) == ("adaptive", 0.02, True)
+    env = run.env
+    assert env.environment.residual_scale_m == 0.1 and env.environment.yaw_tracking_k == 3.0
+    lengths = env.geometry.thigh + env.geometry.shank  # (n, 4): each design's legs
+    np.testing.assert_allclose(env.kp.reshape(-1, 4, 3)[..., 0], 80.0 * lengths / 0.7)
+    run.step()  # trains under them
+    robot = get_registry().get("robots", "custom_quadruped").cls()
+    assert robot.pd_gains(run.env.models[0]) == (80.0, 2.0)  # fixed: the default
+
+
+def test_a_policy_is_scored_under_the_environment_and_gains_it_was_trained_with(tiny, tmp_path):
+    from legforge.design.optimization import _setup
+
+    sharp = {"environment": {"preset": "sharp"}, "robot": {**TINY["robot"], "pd_gains": "scaled"}}
+    path, exp = tiny(training={"type": "specialised", "iterations": 1}, **sharp)
+    run_dir, _ = open_run(exp, path, tmp_path / "run", None)
+    train(exp, run_dir)
+    _, plain = tiny()  # an optimisation file: the paper's environment, fixed gains
+    setup, _ = _setup(plain, str(run_dir))
+    assert setup.experiment["environment"]["preset"] == "sharp"
+    assert setup.experiment["robot"]["pd_gains"] == "scaled"
+    assert setup.experiment["robot"]["design"] == plain.model_dump(mode="json")["robot"]["design"]

@@ -1,4 +1,4 @@
-"""Benchmarks a user can rerun: ``legforge bench env | train | optimize | executors``.
+"""Speed benchmarks: ``legforge bench env | train | optimize | executors``.
 
 Environment steps per second of ``BatchEnv`` with random actions, against the raw
 physics rate of the same batch and models: the same states, replaying the torques
@@ -140,7 +140,13 @@ def bench_train(exp: Experiment, iterations: int = 3, repeats: int = 3, progress
                 ]
                 out["env_steps_per_s"] = statistics.median(rates)
         a = exp.adaptation
-        adapter = Adapter(model_factory(exp), exp.training, a, exp.evaluation.commands)
+        adapter = Adapter(
+            model_factory(exp),
+            exp.training,
+            a,
+            exp.evaluation.commands,
+            environment=exp.environment,
+        )
         weights = adapter.learner.state()
         times = []
         for _ in range(repeats):
