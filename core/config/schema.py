@@ -55,6 +55,16 @@ class TrainingConfig(Section):
         "the step to keep each update's KL divergence near desired_kl.",
     )
     desired_kl: float = Field(0.01, gt=0, description="KL target of the adaptive schedule.")
+    clip_value_loss: bool = Field(
+        True,
+        description="Clip the value loss around the old values (rsl-rl's default; the clip is "
+        "clip_param in return units, tight for returns of 60-90).",
+    )
+    random_episode_starts: bool = Field(
+        False,
+        description="Start a training's first episodes at random points of their time limit, "
+        "so that the environments do not all reset together.",
+    )
     precision: Literal["fp32", "bf16"] = Field(
         "fp32",
         description="PPO update arithmetic: fp32, or bf16 autocast (rsl-rl's mixed precision; "

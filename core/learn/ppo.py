@@ -40,6 +40,7 @@ def ppo_config(training, steps: int, learning_rate: float | None = None) -> dict
             "entropy_coef": training.entropy_coef,
             "learning_rate": learning_rate or training.learning_rate,
             "max_grad_norm": 1.0,
+            "use_clipped_value_loss": training.clip_value_loss,
             "schedule": training.schedule,  # fixed: the paper's Adam step
             "desired_kl": training.desired_kl,
             "use_mixed_precision": training.precision == "bf16",

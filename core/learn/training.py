@@ -78,6 +78,9 @@ class TrainingRun:
             self.algorithm.start(self)
             if t.init_policy is not None:
                 self._initialise(t.init_policy)
+            if t.random_episode_starts:  # as legged_gym: spread the first time-outs
+                start = self.rng.integers(0, self.env.max_episode_length, t.num_envs)
+                self.env.episode_length_buf[:] = torch.as_tensor(start)
 
     def sample_designs(self, n: int) -> np.ndarray:
         """``n`` designs drawn uniformly from the design space, ``(n, D)``."""

@@ -411,7 +411,12 @@ def test_bench_learn_prints_a_learning_curve_and_keeps_the_policy(tiny, tmp_path
 def test_recipe_settings_reach_rsl_rl_and_the_environment(tiny, tmp_path):
     from legforge.api.registry import get_registry
 
-    settings = {"schedule": "adaptive", "desired_kl": 0.02, "precision": "bf16"}
+    settings = {
+        "schedule": "adaptive",
+        "desired_kl": 0.02,
+        "precision": "bf16",
+        "clip_value_loss": False,
+    }
     _, exp = tiny(
         training={"type": "naive", **settings},
         environment={"preset": "sharp", "yaw_tracking_k": 3.0},
@@ -420,6 +425,7 @@ def test_recipe_settings_reach_rsl_rl_and_the_environment(tiny, tmp_path):
     run = TrainingRun(exp, tmp_path)
     alg = run.learner.alg
     assert (alg.schedule, alg.desired_kl, alg.use_mixed_precision) == ("adaptive", 0.02, True)
+    assert alg.use_clipped_value_loss is False
     env = run.env
     assert env.environment.residual_scale_m == 0.1 and env.environment.yaw_tracking_k == 3.0
     lengths = env.geometry.thigh + env.geometry.shank  # (n, 4): each design's legs
@@ -441,3 +447,11 @@ def test_a_policy_is_scored_under_the_environment_and_gains_it_was_trained_with(
     assert setup.experiment["environment"]["preset"] == "sharp"
     assert setup.experiment["robot"]["pd_gains"] == "scaled"
     assert setup.experiment["robot"]["design"] == plain.model_dump(mode="json")["robot"]["design"]
+
+
+def test_random_episode_starts_spread_the_first_time_outs(tiny, tmp_path):
+    _, exp = tiny(training={"type": "specialised", "random_episode_starts": True})
+    starts = TrainingRun(exp, tmp_path).env.episode_length_buf.numpy()
+    assert len(np.unique(starts)) > 12 and starts.max() < 1000  # 24 envs, 20 s at 50 Hz
+    _, plain = tiny(training={"type": "specialised"})
+    assert not TrainingRun(plain, tmp_path / "plain").env.episode_length_buf.any()
