@@ -8,4 +8,18 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 from legforge.api.hookspecs import hookimpl  # noqa: E402
 
 __version__ = "0.1.0"
-__all__ = ["hookimpl", "__version__"]
+
+# The Python API (``legforge.workflows``), loaded on first use so that a plugin's
+# ``from legforge import hookimpl`` stays light.
+_API = ("load_experiment", "optimize", "costmap", "train", "evaluate", "adapt", "export")
+
+
+def __getattr__(name: str):
+    if name in _API:
+        from legforge import workflows
+
+        return getattr(workflows, name)
+    raise AttributeError(f"module 'legforge' has no attribute {name!r}")
+
+
+__all__ = ["hookimpl", "__version__", *_API]

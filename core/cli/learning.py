@@ -157,17 +157,19 @@ def render(
     run: Path = typer.Option(
         None, help="An optimisation run folder: its nominal and best designs side by side."
     ),
-    out: Path = typer.Option(..., help="Output GIF file."),
+    terrain: str = typer.Option(None, help="NAME[:PRESET], e.g. steps:mid (default: policy's)."),
+    out: Path = typer.Option(..., help="Output file: .mp4 or .gif."),
     seconds: float = typer.Option(4.0, help="Clip length, s."),
     speed: float = typer.Option(0.6, help="Forward command, m/s."),
-    width: int = typer.Option(320, help="Width of one clip, pixels."),
-    height: int = typer.Option(240, help="Height, pixels."),
+    width: int = typer.Option(480, help="Width of one clip, pixels (MP4: a multiple of 16)."),
+    height: int = typer.Option(352, help="Height, pixels (MP4: a multiple of 16)."),
     fps: int = typer.Option(25, help="Frames per second."),
 ):
-    """Render a short clip of a design walking (offscreen, MuJoCo with EGL)."""
+    """Render a clip of a design walking (offscreen, MuJoCo with EGL): a tracking camera,
+    the command and the actual velocity on each frame."""
     from legforge.config.overrides import parse_sets
     from legforge.learn.policy import design_with, load_policy
-    from legforge.learn.render import render_gif
+    from legforge.learn.render import render_clip
     from legforge.runs.folder import RunFolder
     from legforge.sim.builders import design_dims
 
@@ -189,9 +191,11 @@ def render(
                 design_with(dims, summary["nominal_design"]),
                 design_with(dims, summary["best_design"]),
             ]
+            labels = ["nominal design", "best design"]
         else:
             designs = [design_with(dims, parse_sets(sets, dims, pol.experiment.robot.type))]
-        path = render_gif(
+            labels = None
+        path = render_clip(
             pol,
             designs,
             out,
@@ -200,8 +204,38 @@ def render(
             width=width,
             height=height,
             fps=fps,
+            terrain=terrain,
+            labels=labels,
         )
     except UserError as exc:
         fail(exc)
     which = " (left: nominal, right: best design)" if summary is not None else ""
     console.print(f"wrote {path}{which}")
+
+
+@app.command()
+def export(
+    policy: str = typer.Option(..., help="Checkpoint path, run folder or shipped policy name."),
+    sets: list[str] = typer.Option([], "--set", help="Design parameter NAME=VALUE (repeat)."),
+    adapt: int = typer.Option(0, help="Adapt to the design with this many PPO updates first."),
+    out: Path = typer.Option(..., help="Output ONNX file (its .json sidecar goes beside it)."),
+):
+    """The policy's actor (normaliser folded in) as ONNX, with a JSON sidecar of its layout."""
+    from legforge import workflows
+
+    try:
+        design = {}
+        for item in sets:
+            name, _, value = item.partition("=")
+            design[name.strip()] = value
+        sidecar = workflows.export(policy, out, design, adapt)
+    except UserError as exc:
+        fail(exc)
+    where = ", ".join(f"{k} = {v:g}" for k, v in sidecar["design"].items())
+    adapted = f", adapted with {adapt} updates" if adapt else ""
+    console.print(
+        f"wrote {out} and {Path(out).with_suffix('.json')} ({sidecar['robot']} at {where}"
+        f"{adapted}; {sidecar['observation'][-1]['start'] + sidecar['observation'][-1]['size']} "
+        f"observations, {sidecar['action']['size']} actions at {sidecar['control_rate_hz']:g} Hz)",
+        highlight=False,
+    )

@@ -51,3 +51,31 @@ def observe(env, state: dict) -> np.ndarray:
         ],
         axis=1,
     ).astype(np.float32)
+
+
+def layout(env) -> list[dict]:
+    """The observation's parts in order: name, size and meaning (what ``observe`` concatenates)."""
+    legs = [leg.name for leg in env.robot.legs]
+    joints = env.robot.joint_names
+    others = [*env.robot.contact_bodies(), env.robot.base_body]
+    parts = [
+        ("command", 3, "v_x (m/s), v_y (m/s), w_z (rad/s) commanded, base frame"),
+        ("base_linear_velocity", 3, "m/s, base frame"),
+        ("base_angular_velocity", 3, "rad/s, base frame"),
+        ("gravity", 3, "unit gravity direction in the base frame"),
+        ("joint_position", len(joints), f"rad minus the stance, joints {', '.join(joints)}"),
+        ("joint_velocity", len(joints), "rad/s times 0.05, same joints"),
+        ("phase_sin", len(legs), f"sin of each leg's gait phase, legs {', '.join(legs)}"),
+        ("phase_cos", len(legs), "cos of each leg's gait phase"),
+        ("frequency_offset", len(legs), f"Hz above the {gait.BASE_FREQUENCY_HZ} Hz base"),
+        ("last_actions", 2 * env.num_actions, "the two previous actions, newest first"),
+        ("foot_contact", len(legs), "1 where the foot touches the ground"),
+        ("body_contact", len(others), f"1 where touching: {', '.join(others)}"),
+        ("height_scan", 9 * len(legs), "foot sole height above ground at 9 points per foot, m"),
+        ("design", len(env.factory.dims), "the design scaled to [-1, 1] per parameter"),
+    ]
+    out, start = [], 0
+    for name, size, meaning in parts:
+        out.append({"name": name, "start": start, "size": size, "meaning": meaning})
+        start += size
+    return out

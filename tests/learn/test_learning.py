@@ -262,6 +262,16 @@ def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
     frames = imageio.mimread(gif)
     assert len(frames) >= 5 and frames[0].shape[2] in (3, 4)
     assert np.ptp(np.asarray(frames[0], float)) > 0  # not a blank image
+    mp4 = tmp_path / "clip.mp4"
+    size = ("--width", "160", "--height", "96", "--seconds", "0.4")
+    r = run_cli("render", "--policy", runs["meta"], "--terrain", "steps:mid", "--out", mp4, *size)
+    assert r.returncode == 0, r.stderr
+    reader = imageio.get_reader(mp4)
+    first = reader.get_data(0)
+    assert first.shape == (96, 160, 3) and reader.get_meta_data()["fps"] == 25
+    assert first[:12].max() > 200  # the caption's white text on the top rows
+    r = run_cli("render", "--policy", runs["meta"], "--out", tmp_path / "clip.avi")
+    assert r.returncode == 2 and ".gif or an .mp4" in r.stderr
 
 
 def test_shipped_policy_loads_by_name():

@@ -1,0 +1,60 @@
+"""legforge from Python, as a notebook would use it: no shell, plain data back."""
+
+import json
+
+import numpy as np
+import onnxruntime
+import torch
+
+import legforge
+from legforge.learn.policy import load_policy
+from legforge.learn.ppo import Learner
+from legforge.sim.builders import model_factory
+from legforge.sim.env import BatchEnv
+
+from .conftest import TRAIN
+
+
+def test_a_tiny_optimisation_through_the_python_api(meta_policy, tmp_path):
+    exp = legforge.load_experiment({**TRAIN, "optimizer": {**TRAIN["optimizer"], "generations": 2}})
+    result = legforge.optimize(exp, out=tmp_path / "run", policy=str(meta_policy))
+    costs = [r["cost"] for r in result["evaluations"]]
+    assert len(costs) == 6 and result["best_cost"] == min(costs)
+    best = result["evaluations"][int(np.argmin(costs))]["design"]
+    assert list(result["best_design"].values()) == best
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["best_cost"] == min(costs)
+    scored = legforge.evaluate(
+        str(meta_policy), result["best_design"], adapt=1, episodes=4, seconds=1
+    )
+    assert scored["design"] == result["best_design"] and "adapted" in scored
+    adapted = legforge.adapt(str(meta_policy), {"thigh_length_scale": 0.8}, updates=1)
+    assert set(adapted) == {"actor", "critic", "adaptation_reward"}
+
+
+def test_export_round_trip_onnxruntime_matches_the_torch_actor(meta_policy, tmp_path):
+    out = tmp_path / "policy.onnx"
+    design = {"thigh_length_scale": 1.2, "shank_length_scale": 0.8}
+    sidecar = legforge.export(str(meta_policy), out, design, adapt=1)
+    assert json.loads(out.with_suffix(".json").read_text()) == sidecar
+    assert sidecar["design"] == design and sidecar["adapted_updates"] == 1
+    assert sidecar["control_rate_hz"] == 50.0 and len(sidecar["pd_gains"]["kp_nm_rad"]) == 12
+    # the torch actor adapted the same way, on observations of the same design
+    pol = load_policy(str(meta_policy))
+    exp = pol.experiment
+    env = BatchEnv(
+        model_factory(exp), 4, commands=exp.evaluation.commands, designs=np.tile([1.2, 0.8], (4, 1))
+    )
+    learner = Learner(env, exp.training, steps=1)
+    learner.load(legforge.adapt(str(meta_policy), design, updates=1), optimizer=False)
+    for _ in range(5):
+        obs = env.get_observations()
+        env.step(learner.alg.actor(obs).detach())
+    obs = env.get_observations()["policy"].numpy()
+    size = sidecar["observation"][-1]["start"] + sidecar["observation"][-1]["size"]
+    assert obs.shape[1] == size
+    session = onnxruntime.InferenceSession(str(out))
+    with torch.inference_mode():
+        expected = learner.alg.actor(env.get_observations()).numpy()
+    for i in range(4):
+        (actions,) = session.run(["actions"], {"obs": obs[i : i + 1]})
+        np.testing.assert_allclose(actions[0], expected[i], atol=1e-5)
