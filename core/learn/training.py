@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from tensordict import TensorDict
 
 from legforge.api.errors import UserError
 from legforge.api.registry import get_registry
@@ -109,6 +110,11 @@ class TrainingRun:
                 for d in self.factory.dims
             ],
             "terrain_level": torch.as_tensor(self.env.level),  # curriculum rows, per env
+            # what a resume needs to go on bit for bit: every environment as it is now, the
+            # observations the next rollout starts from, the (adaptive) Adam step
+            "env": self.env.state_dict(),
+            "obs": self.learner.obs["policy"].clone(),
+            "learning_rate": self.learner.alg.learning_rate,
             "rng": {
                 "numpy": self.rng.bit_generator.state,
                 "torch": torch.get_rng_state(),
@@ -138,6 +144,15 @@ class TrainingRun:
         self.learner.load({k: payload[k] for k in ("actor", "critic", "optimizer")})
         self.iteration, self.samples = int(payload["iteration"]), int(payload["samples"])
         self.rng.bit_generator.state = payload["rng"]["numpy"]
+        if "env" in payload:  # the whole state: the run goes on as if never stopped
+            self.env.load_state_dict(payload["env"])
+            self.learner.obs = TensorDict(
+                {"policy": payload["obs"]}, batch_size=[self.env.num_envs], device=self.device
+            )
+            self.learner.set_learning_rate(float(payload["learning_rate"]))
+            torch.set_rng_state(payload["rng"]["torch"])
+            return
+        # a checkpoint of an older legforge: weights and random streams, fresh environments
         self.env.reseed(self.exp.seed + 1_000_003 * self.iteration)  # a fresh, reproducible stream
         level = payload.get("terrain_level")  # absent in checkpoints made before it was kept
         if level is not None and len(level) == self.env.num_envs:

@@ -67,6 +67,10 @@ class Backend:
         self._warnings = warnings
         return new | ~np.isfinite(self.qpos).all(axis=1) | ~np.isfinite(self.qvel).all(axis=1)
 
+    def sync_warnings(self) -> None:
+        """Take the warning counts as they are now as the baseline (after a restore)."""
+        self._warnings = self.batch.warning[:, _BAD_WARNINGS, 1].copy()
+
     # --- what the benchmarks use: the raw physics rate of the same batch ----------------
 
     @property

@@ -31,6 +31,8 @@ from legforge.sim.factory import ModelFactory, contact_sensor
 from legforge.sim.signals import objective_signals
 from legforge.sim.state import robot_state
 
+COMMAND_STATE = ("cmd", "resample_at", "drawn_at")
+
 
 class BatchEnv(VecEnv):
     """Vectorised locomotion over designs. Shapes: ``(num_envs, ...)`` throughout."""
@@ -302,6 +304,59 @@ class BatchEnv(VecEnv):
             torch.from_numpy(done.astype(np.float32)),
             extras,
         )
+
+    # --- checkpoints: everything a resumed training needs to go on bit for bit ----------
+
+    _BUFFERS = ("phase", "frequency", "actions", "targets", "q_des", "spawn_xy", "tau")
+
+    def state_dict(self) -> dict:
+        """Physics state rows, designs and frictions, every per-environment buffer, commands,
+        curriculum rows, episode clocks and the environments' random streams."""
+        buffers = {k: torch.from_numpy(np.array(getattr(self, k))) for k in self._BUFFERS}
+        for key in ("swing", "foot_target"):  # set by the first step
+            if hasattr(self, key):
+                buffers[key] = torch.from_numpy(np.array(getattr(self, key)))
+        c, r = self.commands, self.rows
+        return {
+            "physics": torch.from_numpy(np.array(self.backend.state)),
+            "designs": torch.from_numpy(self.designs.copy()),
+            "foot_friction": torch.from_numpy(np.array(self.foot_friction)),
+            "episode_length": self.episode_length_buf.clone(),
+            "commands": {k: torch.from_numpy(getattr(c, k).copy()) for k in COMMAND_STATE},
+            "rows": {
+                "level": torch.from_numpy(r.level.copy()),
+                "col": torch.from_numpy(r.col.copy()),
+            },
+            "buffers": buffers,
+            "diverged_total": self.diverged_total,
+            "seed": self.seed,
+            "streams": [g.bit_generator.state for g in self.streams],
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        """Put every environment back as ``state_dict`` found it (same batch size)."""
+        designs = state["designs"].numpy()
+        if designs.shape != self.designs.shape:
+            raise ValueError(f"state of {designs.shape} designs for {self.designs.shape}")
+        frictions = state["foot_friction"].numpy()
+        models = [self.factory.model(d, float(f)) for d, f in zip(designs, frictions, strict=True)]
+        self.backend.set_models(models)
+        self.models, self.designs, self.foot_friction = models, designs.copy(), frictions.copy()
+        self.design_unit = np.stack([self.factory.to_unit(d) for d in designs])
+        self._read_models(models)
+        self.backend.state[:] = state["physics"].numpy()
+        self.backend.sync_warnings()
+        self.episode_length_buf[:] = state["episode_length"]
+        for key, value in state["commands"].items():
+            getattr(self.commands, key)[:] = value.numpy()
+        self.rows.level[:] = state["rows"]["level"].numpy()
+        self.rows.col[:] = state["rows"]["col"].numpy()
+        for key, value in state["buffers"].items():
+            setattr(self, key, value.numpy().copy())
+        self.diverged_total = int(state["diverged_total"])
+        self.seed = int(state["seed"])
+        for stream, saved in zip(self.streams, state["streams"], strict=True):
+            stream.bit_generator.state = saved
 
     def get_observations(self, state: dict | None = None) -> TensorDict:
         s = robot_state(self) if state is None else state
