@@ -32,11 +32,19 @@ def _optimize(file: Path, policy, out, resume) -> tuple[Path, dict]:
 
     exp = experiment_file(file)
     run_dir = Path(resume) if resume else RunFolder.named(exp.output, file, "optimize", out).path
-    console.print(f"optimising {exp.robot.type} for {exp.objective.type}; run folder {run_dir}")
+
+    def started() -> None:  # after every check that can refuse the run
+        console.print(f"optimising {exp.robot.type} for {exp.objective.type}; run folder {run_dir}")
+
     try:
         with OptimizeView(console, exp.design_names, exp.objective.type) as view:
             summary = run_optimize(
-                exp, run_dir, policy=policy, resume=resume is not None, progress=view.update
+                exp,
+                run_dir,
+                policy=policy,
+                resume=resume is not None,
+                progress=view.update,
+                started=started,
             )
     except UserError as exc:
         fail(exc)

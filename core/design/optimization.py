@@ -125,7 +125,10 @@ def optimize(
     policy: str | None = None,
     resume: bool = False,
     progress=None,
+    started=None,
 ) -> dict:
+    """Run (or resume) the optimisation in ``run_dir``; ``started()`` is called once every
+    check that can refuse the run has passed, before the run folder is made."""
     folder = RunFolder(run_dir)
     config = run_config(exp)
     if policy:
@@ -133,6 +136,8 @@ def optimize(
     if resume and folder.has_run():
         folder.check_config(config)
     setup, pol = _setup(exp, policy)  # refuses a policy that does not fit, before any file
+    if started is not None:
+        started()
     if not (resume and folder.has_run()):  # a new run, or one killed before its config
         folder.create(config)
         folder.start_evaluations()

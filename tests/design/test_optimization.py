@@ -225,3 +225,14 @@ def test_bench_executors_command(experiment):
     rows = json.loads(r.stdout)["rows"]
     assert [(x["executor"], x["workers"]) for x in rows] == [("local", 1), ("process", 2)]
     assert all(x["same_costs_as_local"] and x["generation_s"] > 0 for x in rows)
+
+
+def test_a_policy_that_does_not_fit_is_refused_before_anything_is_made(tmp_path):
+    from ..conftest import EXAMPLES
+
+    out = tmp_path / "r1"
+    r = run_cli(
+        "optimize", EXAMPLES / "quickstart.yaml", "--policy", "custom_quadruped-4d", "--out", out
+    )
+    assert r.returncode == 2 and "was trained for custom_quadruped over" in r.stderr
+    assert "run folder" not in r.stdout and not out.exists()
