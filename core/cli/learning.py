@@ -43,9 +43,12 @@ def train(
         )
         run_dir, payload = open_run(exp, file, out, resume)
         algorithm = exp.training.type
-        console.print(f"training [bold]{algorithm}[/] policy, run folder {run_dir}")
+
+        def started() -> None:
+            console.print(f"training [bold]{algorithm}[/] policy, run folder {run_dir}")
+
         with TrainingView(console, algorithm) as view:
-            last = run_training(exp, run_dir, resume=payload, progress=view.update)
+            last = run_training(exp, run_dir, resume=payload, progress=view.update, started=started)
     except UserError as exc:
         fail(exc)
     console.print(f"done: {last}")

@@ -210,9 +210,9 @@ def open_run(
     exp: Experiment, source: Path, out: Path | None, resume: Path | None
 ) -> tuple[Path, dict | None]:
     """The run folder and, when resuming, its last checkpoint (refused if it differs)."""
-    if resume is None:
+    if resume is None:  # made by train, once the run has been built (its checks passed)
         folder = RunFolder.named(exp.output, source, exp.training.type, out)
-        folder.create(exp.model_dump(mode="json"))
+        folder.check_new()
         return folder.path, None
     folder = RunFolder(resume)
     payload = load_checkpoint(folder.resume_checkpoint())
@@ -239,12 +239,19 @@ def open_run(
     return folder.path, payload
 
 
-def train(exp: Experiment, run_dir: Path, resume: dict | None = None, progress=None) -> Path:
-    """Train to ``exp.training.iterations``, checkpointing; returns the last checkpoint."""
+def train(
+    exp: Experiment, run_dir: Path, resume: dict | None = None, progress=None, started=None
+) -> Path:
+    """Train to ``exp.training.iterations``, checkpointing; returns the last checkpoint.
+    ``started()`` is called once the run is built (every check passed) and its folder made."""
     run = TrainingRun(exp, run_dir, resume=resume)
     folder = RunFolder(run_dir)
-    if resume is not None:  # a resume may extend the budget: record the file it ran with
+    if resume is None:
+        folder.create(exp.model_dump(mode="json"))
+    else:  # a resume may extend the budget: record the file it ran with
         folder.write_config(exp.model_dump(mode="json"))
+    if started is not None:
+        started()
     from torch.utils.tensorboard import SummaryWriter
 
     writer = SummaryWriter(str(folder.path / "tb"))

@@ -51,15 +51,19 @@ class RunFolder:
     def has_run(self) -> bool:
         return (self.path / "config.yaml").exists()
 
-    def create(self, config: dict) -> None:
-        """Make the folder and record the run's config (optimisations: an empty
-        ``evaluations.jsonl`` too); a folder that holds a run already is refused."""
+    def check_new(self) -> None:
+        """Refuse a folder that holds a run already (its evaluations or a checkpoint)."""
         if (self.evaluations.exists() and self.evaluations.stat().st_size > 0) or (
             self.last_checkpoint.exists()
         ):
             raise UserError(
                 f"{self.path} already holds a run; use --resume {self.path} or another --out."
             )
+
+    def create(self, config: dict) -> None:
+        """Make the folder and record the run's config (optimisations: an empty
+        ``evaluations.jsonl`` too); a folder that holds a run already is refused."""
+        self.check_new()
         try:
             self.path.mkdir(parents=True, exist_ok=True)
         except OSError as exc:

@@ -95,3 +95,12 @@ def test_a_resume_of_a_folder_that_never_was_says_so(tmp_path):
     r = run_cli("train", path, "--resume", tmp_path / "empty")
     assert r.returncode == 2 and "holds no checkpoint yet" in r.stderr
     assert "policy" not in r.stderr  # not mistaken for a policy name
+
+
+def test_a_training_refused_while_it_is_built_leaves_no_run_folder(tmp_path):
+    path = tmp_path / "train.yaml"
+    path.write_text(yaml.safe_dump(EXPERIMENT))  # 32 x 32 networks
+    out = tmp_path / "run"
+    r = run_cli("train", path, "--init-policy", "custom_quadruped-2d-naive", "--out", out)
+    assert r.returncode == 2 and "its networks do not fit this experiment" in r.stderr
+    assert "run folder" not in r.stdout and not out.exists()
