@@ -38,7 +38,8 @@ def bench_learn(
     out: Path | None = None,
     progress=None,
 ) -> dict:
-    """The curve; ``out``: keep the trained policy there (a training run folder)."""
+    """The curve; ``out``: keep the trained policy there (a training run folder) with the
+    curve as ``learning_curve.json``."""
     factory = model_factory(exp)
     env = BatchEnv(
         factory,
@@ -66,6 +67,8 @@ def bench_learn(
             )
             row = {"samples": run.samples, "train_wall_s": train_s, **score}
             curve.append(row)
+            if out is not None:  # the curve so far survives a stopped benchmark
+                RunFolder(out).write_json("learning_curve.json", {"curve": curve})
             if progress:
                 progress(row)
         if out is not None:
@@ -88,6 +91,8 @@ def bench_learn(
     if png is not None:
         plot_curve(result, Path(png))
         result["png"] = str(png)
+    if out is not None:
+        RunFolder(out).write_json("learning_curve.json", result)
     return result
 
 

@@ -24,8 +24,8 @@ from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
 
-def _scorer(exp: Experiment, cfg, seed):
-    factory = model_factory(exp)
+def _scorer(exp: Experiment, cfg, seed, observed: dict):
+    factory = model_factory(exp, observed=observed)
     env = BatchEnv(
         factory,
         cfg.episodes,
@@ -66,7 +66,15 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
                 f"{exp.environment.model_dump()}; policies are compared under the MDP they "
                 "were trained in: set the file's environment section to theirs."
             )
-    factory, score, adapter = _scorer(exp, cfg, exp.seed)
+    ranges = [
+        {d["name"]: (d["low"], d["high"]) for d in p.payload["design_space"]} for p in (meta, naive)
+    ]
+    if ranges[0] != ranges[1]:
+        raise UserError(
+            f"compare: {meta.path} and {naive.path} were trained over different design ranges "
+            f"({ranges[0]} and {ranges[1]}); compare policies of one design space."
+        )
+    factory, score, adapter = _scorer(exp, cfg, exp.seed, ranges[0])
     if len(factory.dims) != 2:
         raise UserError("compare: the grid comparison needs a 2-D design space.")
     axes = [np.linspace(d.low, d.high, cfg.grid) for d in factory.dims]

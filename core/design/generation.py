@@ -148,6 +148,7 @@ class EvaluatorSetup:
     experiment: dict
     weights: dict
     objectives: list[dict]  # objective sections; the first is the cost
+    observed: dict | None = None  # design name -> (low, high) the policy was trained over
 
     def __call__(self, threads: int = 0) -> EvaluateTask:
         if threads:
@@ -156,7 +157,11 @@ class EvaluatorSetup:
         registry = get_registry()
         objectives = {o["type"]: registry.build("objectives", o) for o in self.objectives}
         evaluator = GenerationEvaluator(
-            model_factory(exp), objectives, exp, self.weights, nthread=threads
+            model_factory(exp, observed=self.observed),
+            objectives,
+            exp,
+            self.weights,
+            nthread=threads,
         )
         return EvaluateTask(evaluator)
 

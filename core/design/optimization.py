@@ -72,6 +72,16 @@ def _setup(exp: Experiment, policy_name: str | None, objectives: list[dict] | No
             f"({', '.join(trained)}); this experiment is {exp.robot.type} over "
             f"({', '.join(exp.design_names)})."
         )
+    trained_over = {d["name"]: (d["low"], d["high"]) for d in policy.payload["design_space"]}
+    for entry in exp.robot.design:
+        low, high = trained_over[entry.name]
+        if entry.low < low - 1e-9 or entry.high > high + 1e-9:
+            raise UserError(
+                f"robot.design {entry.name}: the bounds [{entry.low:g}, {entry.high:g}] reach "
+                f"outside [{low:g}, {high:g}], the range policy {policy.path} was trained over; "
+                "the policy has never seen those designs. Keep the bounds within it, or train "
+                "a policy over the wider range."
+            )
     if objectives is None:
         objectives = [exp.objective.model_dump(mode="json")]
     # the policy's own MDP and networks: it is scored under what it was trained under
@@ -88,7 +98,8 @@ def _setup(exp: Experiment, policy_name: str | None, objectives: list[dict] | No
         },
         f"policy {policy.path}",
     )
-    return EvaluatorSetup(exp.model_dump(mode="json"), policy.weights, objectives), policy
+    setup = EvaluatorSetup(exp.model_dump(mode="json"), policy.weights, objectives, trained_over)
+    return setup, policy
 
 
 def _evaluator(exp: Experiment, policy_name: str | None):

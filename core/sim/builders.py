@@ -8,11 +8,22 @@ from legforge.sim.factory import DesignDim, ModelFactory
 from legforge.sim.terrain_field import TerrainField
 
 
-def design_dims(exp: Experiment, registry: Registry | None = None) -> list[DesignDim]:
-    """The experiment's design space, each axis with its design-parameter editor."""
+def design_dims(
+    exp: Experiment, registry: Registry | None = None, observed: dict | None = None
+) -> list[DesignDim]:
+    """The experiment's design space, each axis with its design-parameter editor;
+    ``observed``: name -> (low, high) the policy was trained over (its observation scale)."""
     registry = registry or get_registry()
+    observed = observed or {}
     return [
-        DesignDim(e.name, registry.create("design_parameters", e), e.low, e.high, e.nominal)
+        DesignDim(
+            e.name,
+            registry.create("design_parameters", e),
+            e.low,
+            e.high,
+            e.nominal,
+            tuple(observed[e.name]) if e.name in observed else None,
+        )
         for e in exp.robot.design
     ]
 
@@ -53,7 +64,11 @@ def training_terrains(exp: Experiment) -> list:
     return list(getattr(exp.training, "terrains", None) or [exp.terrain])
 
 
-def model_factory(exp: Experiment, registry: Registry | None = None, **ground) -> ModelFactory:
+def model_factory(
+    exp: Experiment, registry: Registry | None = None, observed: dict | None = None, **ground
+) -> ModelFactory:
+    """``observed``: the policy's training ranges by design name (see ``design_dims``)."""
     registry = registry or get_registry()
     robot = registry.create("robots", exp.robot)
-    return ModelFactory(robot, design_dims(exp, registry), terrain_field(exp, registry, **ground))
+    dims = design_dims(exp, registry, observed)
+    return ModelFactory(robot, dims, terrain_field(exp, registry, **ground))

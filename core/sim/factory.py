@@ -28,9 +28,13 @@ class DesignDim:
     low: float
     high: float
     nominal: float
+    observed: tuple[float, float] | None = None
+    """The range the policy observes the value in, scaled to [-1, 1]: the range it was trained
+    over (default: [low, high]). An optimisation may search a narrower box than that."""
 
     def to_unit(self, value: float) -> float:
-        return 2.0 * (value - self.low) / (self.high - self.low) - 1.0
+        low, high = self.observed or (self.low, self.high)
+        return 2.0 * (value - low) / (high - low) - 1.0
 
 
 class ModelFactory:

@@ -236,3 +236,45 @@ def test_a_policy_that_does_not_fit_is_refused_before_anything_is_made(tmp_path)
     )
     assert r.returncode == 2 and "was trained for custom_quadruped over" in r.stderr
     assert "run folder" not in r.stdout and not out.exists()
+
+
+def test_a_narrower_box_is_observed_on_the_policys_training_scale(experiment, tmp_path):
+    """Narrowing the optimisation's bounds must not move the design the policy observes."""
+    from legforge.api.errors import UserError
+    from legforge.config.overrides import override
+    from legforge.design.optimization import _setup
+
+    experiment = load_experiment(experiment())
+    policy = experiment.policy
+    narrow = override(
+        experiment,
+        {
+            "robot": {
+                "design": [
+                    {"type": "thigh_length_scale", "low": 0.9, "high": 1.1},
+                    {"type": "shank_length_scale"},
+                ]
+            }
+        },
+        "test",
+    )
+    wide_eval = _setup(experiment, policy)[0]().evaluator
+    narrow_eval = _setup(narrow, policy)[0]().evaluator
+    design = np.array([1.05, 0.8])
+    np.testing.assert_allclose(
+        narrow_eval.factory.to_unit(design), wide_eval.factory.to_unit(design)
+    )
+    wider = override(
+        experiment,
+        {
+            "robot": {
+                "design": [
+                    {"type": "thigh_length_scale", "low": 0.5, "high": 1.4},
+                    {"type": "shank_length_scale"},
+                ]
+            }
+        },
+        "test",
+    )
+    with pytest.raises(UserError, match=r"reach outside \[0.6, 1.4\], the range policy"):
+        _setup(wider, policy)
