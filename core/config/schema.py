@@ -135,7 +135,9 @@ class EnvironmentConfig(Section):
 class AdaptationConfig(Section):
     """Fast adaptation of the meta-policy to one design (DESIGN.md, Design optimisation)."""
 
-    updates: int = Field(5, ge=0, description="PPO updates U.")
+    updates: int = Field(
+        5, ge=0, description="PPO updates U (0: score the policy as trained, no adaptation)."
+    )
     steps_per_env: int = Field(50, ge=1, description="Rollout length T per update.")
     num_envs: int = Field(
         300, ge=1, description="Parallel simulations N (a candidate is scored on the same ones)."

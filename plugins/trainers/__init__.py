@@ -3,6 +3,9 @@
 - specialised: PPO on the nominal design;
 - naive: PPO with each environment's design drawn uniformly from the design space, drawn
   anew every episode's worth of iterations (so episodes are not cut short);
+- reptile: each outer update samples M designs; for each, from theta, K inner PPO updates
+  (a fresh Adam, the scoring's adaptation) to theta_i; theta moves by beta times the mean
+  of (theta_i - theta) (Nichol et al. 2018), so it moves towards weights that adapt well;
 - fomaml: each outer update samples M designs; for each, from theta, take the inner PPO
   update(s) to theta_i' (a fresh Adam, as adaptation does), collect fresh rollouts with
   theta_i' and take one more PPO update to theta_i''; theta moves by beta times the mean of
@@ -56,7 +59,7 @@ class Naive(TrainingAlgorithm):
         return run.learner.iteration()
 
 
-class FOMAMLConfig(PluginConfig):
+class MetaConfig(PluginConfig):
     meta_batch: int = Field(5, ge=1, description="Designs sampled per outer update (M).")
     inner_steps: int = Field(1, ge=1, description="Inner PPO updates per design.")
     inner_learning_rate: float = Field(5e-4, gt=0, description="Adam step of the inner updates.")
@@ -69,7 +72,7 @@ class FOMAML(TrainingAlgorithm):
     """First-order MAML (the paper's meta-learner): theta moves by the post-adaptation steps."""
 
     name = "fomaml"
-    Config = FOMAMLConfig
+    Config = MetaConfig
     cuts_episodes = True  # each task resets every robot onto its design
 
     def iteration(self, run) -> Stats:
@@ -104,7 +107,42 @@ class FOMAML(TrainingAlgorithm):
         return total.mean_over(meta.meta_batch * (meta.inner_steps + 1))
 
 
+class Reptile(TrainingAlgorithm):
+    """Reptile: theta moves towards the weights K inner PPO updates adapt it to, per design."""
+
+    name = "reptile"
+    Config = MetaConfig
+    cuts_episodes = True
+
+    def iteration(self, run) -> Stats:
+        meta, learner, env = self.config, run.learner, run.env
+        theta = learner.state()
+        names = parameter_names(learner)
+        deltas = {
+            part: {k: torch.zeros_like(theta[part][k]) for k in names[part]}
+            for part in ("actor", "critic")
+        }
+        total = Stats()
+        for design in run.sample_designs(meta.meta_batch):
+            env.set_designs(np.tile(design, (run.exp.training.num_envs, 1)))
+            prepare(learner, theta, meta.inner_learning_rate)
+            seed = int(run.rng.integers(2**31))
+            for s in adapt_together(env, [learner], meta.inner_steps, seed)[0]:
+                total.add(s)
+            learner.refresh_obs()
+            adapted = learner.state()
+            for part in ("actor", "critic"):
+                for k in names[part]:
+                    deltas[part][k] += (adapted[part][k] - theta[part][k]) / meta.meta_batch
+        new = learner.state()  # normaliser buffers from the last task
+        for part in ("actor", "critic"):
+            for k in names[part]:
+                new[part][k] = theta[part][k] + meta.outer_step * deltas[part][k]
+        learner.load(new, optimizer=False)
+        return total.mean_over(meta.meta_batch * meta.inner_steps)
+
+
 @hookimpl
 def register_trainers(register):
-    for cls in (Specialised, Naive, FOMAML):
+    for cls in (Specialised, Naive, FOMAML, Reptile):
         register(cls)

@@ -278,3 +278,13 @@ def test_a_narrower_box_is_observed_on_the_policys_training_scale(experiment, tm
     )
     with pytest.raises(UserError, match=r"reach outside \[0.6, 1.4\], the range policy"):
         _setup(wider, policy)
+
+
+def test_scoring_without_adaptation(experiment):
+    """``adaptation.updates: 0`` scores the policy as trained, with no PPO update."""
+    data = {"adaptation": {**TRAIN["adaptation"], "updates": 0}}
+    evaluator, _ = _evaluator(load_experiment(experiment(**data)), None)
+    results = evaluator.evaluate([np.array([1.0, 1.0]), np.array([0.8, 1.2])], seed=2)
+    for r in results:
+        assert np.isfinite(r["cost"]) and r["metrics"]["adaptation_reward"] == []
+        assert r["timing_s"]["update"] == 0.0

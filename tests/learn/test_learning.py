@@ -9,7 +9,7 @@ import yaml
 from legforge.api.errors import UserError
 from legforge.config.loader import load_experiment
 from legforge.config.overrides import with_algorithm
-from legforge.learn.adaptation import Adapter, evaluate_policy
+from legforge.learn.adaptation import Adapter, adapt_together, evaluate_policy
 from legforge.learn.checkpoints import SHIPPED_DIR, load_checkpoint
 from legforge.learn.policy import load_policy
 from legforge.learn.ppo import Learner
@@ -48,7 +48,7 @@ def tiny(tmp_path):
         data = json.loads(json.dumps(TINY))
         for key, value in changes.items():
             data[key] = {**data.get(key, {}), **value} if isinstance(value, dict) else value
-        if data["training"]["type"] != "fomaml":  # the MAML option only fomaml takes
+        if data["training"]["type"] not in ("fomaml", "reptile"):  # their option only
             data["training"].pop("meta_batch", None)
         path = tmp_path / "tiny.yaml"
         path.write_text(yaml.safe_dump(data))
@@ -465,3 +465,31 @@ def test_random_episode_starts_spread_the_first_time_outs(tiny, tmp_path):
     assert len(np.unique(starts)) > 12 and starts.max() < 1000  # 24 envs, 20 s at 50 Hz
     _, plain = tiny(training={"type": "specialised"})
     assert not TrainingRun(plain, tmp_path / "plain").env.episode_length_buf.any()
+
+
+def test_reptile_with_one_design_and_a_full_step_lands_on_the_adapted_weights(tiny, tmp_path):
+    _, exp = tiny(
+        training={"type": "reptile", "meta_batch": 1, "inner_steps": 2, "outer_step": 1.0}
+    )
+    run = TrainingRun(exp, tmp_path)
+    theta = run.learner.state()
+    seen = {}
+
+    def adapt_and_record(env, learners, updates, seed):
+        out = adapt_together(env, learners, updates, seed)
+        seen["adapted"] = learners[0].state()
+        return out
+
+    import legforge.plugins.trainers as trainers
+
+    original, trainers.adapt_together = trainers.adapt_together, adapt_and_record
+    try:
+        stats = run.step()
+    finally:
+        trainers.adapt_together = original
+    after = run.learner.state()
+    weights = [k for k in theta["actor"] if "normalizer" not in k]
+    bad = [k for k in weights if not torch.allclose(after["actor"][k], seen["adapted"]["actor"][k])]
+    assert not bad, bad
+    assert any(not torch.equal(after["actor"][k], theta["actor"][k]) for k in weights)
+    assert stats.samples == 2 * 24 * 12  # K = 2 inner rollouts of 24 envs x 12 steps
