@@ -74,9 +74,16 @@ class OptimizerConfig(PluginConfig):
 
 
 class Optimizer(Plugin):
-    """Ask / tell minimiser over a box of design parameters."""
+    """Ask / tell minimiser over a box of design parameters, some of them catalogues.
+
+    ``choices[i]`` is None for a continuous parameter, else its allowed values (sorted);
+    ``ask`` proposes only those for it. With ``multi_objective`` a ``tell`` may carry a
+    vector of costs per design (several objectives; lower is better in each).
+    """
 
     Config: ClassVar[type[PluginConfig]] = OptimizerConfig
+    multi_objective: ClassVar[bool] = False
+    """True when ``tell`` accepts several costs per design."""
 
     def __init__(
         self,
@@ -86,20 +93,23 @@ class Optimizer(Plugin):
         high: Sequence[float] = (),
         nominal: Sequence[float] = (),
         seed: int = 0,
+        choices: Sequence[Sequence[float] | None] | None = None,
     ):
         super().__init__(config)
         self.low = np.asarray(low, dtype=float)
         self.high = np.asarray(high, dtype=float)
         self.nominal = np.asarray(nominal, dtype=float)
         self.seed = seed
+        self.choices = list(choices) if choices is not None else [None] * len(self.low)
 
     @abc.abstractmethod
     def ask(self) -> list[np.ndarray]:
         """The next generation's candidates, each ``(dims,)`` within [low, high]."""
 
     @abc.abstractmethod
-    def tell(self, designs: list[np.ndarray], costs: Sequence[float]) -> None:
-        """Report the costs of designs returned by the last ``ask``."""
+    def tell(self, designs: list[np.ndarray], costs: Sequence[float | Sequence[float]]) -> None:
+        """Report the costs of designs returned by the last ``ask`` (a vector each when
+        several objectives are optimised)."""
 
     @abc.abstractmethod
     def recommend(self) -> np.ndarray:

@@ -115,9 +115,31 @@ class DesignParameterConfig(PluginConfig):
     nominal: float | None = Field(
         None, description="Nominal value, the optimiser's start (default: the robot's)."
     )
+    choices: list[float] | None = Field(
+        None,
+        description="The only values allowed (a catalogue: gear ratios, stock lengths), instead "
+        "of low and high; the nominal value must be one of them.",
+    )
 
     @model_validator(mode="after")
     def _nominal_in_bounds(self):
+        if self.choices is not None:
+            if len(self.choices) < 2:
+                raise ValueError(
+                    "choices needs at least two values (a single value is a fixed design: "
+                    "leave the parameter out of robot.design, or set it as its nominal)"
+                )
+            if len(set(self.choices)) != len(self.choices):
+                dupes = sorted({c for c in self.choices if self.choices.count(c) > 1})
+                raise ValueError(f"choices lists {', '.join(f'{c:g}' for c in dupes)} twice")
+            self.choices = sorted(self.choices)
+            self.low, self.high = self.choices[0], self.choices[-1]
+            if self.nominal is None or self.nominal not in self.choices:
+                raise ValueError(
+                    f"nominal {self.nominal} is not one of the choices "
+                    f"{', '.join(f'{c:g}' for c in self.choices)}"
+                )
+            return self
         missing = [k for k in ("low", "high", "nominal") if getattr(self, k) is None]
         if missing:
             raise ValueError(

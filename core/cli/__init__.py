@@ -75,7 +75,7 @@ def validate(file: Path = typer.Argument(..., help="Experiment YAML file.")):
     )
     typer.echo(
         f"{file}: valid. robot {exp.robot.type}, design ({space or 'nominal only'}), "
-        f"terrain {exp.terrain.type}, objective {exp.objective.type}, "
+        f"terrain {exp.terrain.type}, objective {', '.join(exp.objective_names)}, "
         f"optimizer {exp.optimizer.type}, executor {exp.executor.type}, seed {exp.seed}."
     )
 

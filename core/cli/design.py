@@ -12,7 +12,29 @@ from legforge.api.errors import UserError
 from legforge.cli import app, console, experiment_file, fail
 
 
+def _print_front(summary: dict) -> None:
+    names = summary["objectives"]
+    table = Table(*summary["names"], *names, "generation", title="Pareto front")
+    for member in summary["pareto_front"]:
+        table.add_row(
+            *(f"{v:.3f}" for v in member["design"].values()),
+            *(f"{member['costs'][n]:.4g}" for n in names),
+            str(member["generation"]),
+        )
+    console.print(table)
+    hv = summary["hypervolume"]
+    console.print(
+        f"{len(summary['pareto_front'])} designs on the front of {summary['evaluations']} "
+        f"evaluated; hypervolume against the nominal design's costs "
+        f"({', '.join(f'{n} {v:.4g}' for n, v in summary['nominal_costs'].items())}): "
+        f"{hv[0]:.4g} after the first generation, {hv[-1]:.4g} after all {len(hv)}",
+        highlight=False,
+    )
+
+
 def _print_summary(summary: dict, run_dir: Path) -> None:
+    if "pareto_front" in summary:
+        _print_front(summary)
     best = ", ".join(f"{k} = {v:.3f}" for k, v in summary["best_design"].items())
     imp = summary["improvement_percent"]
     console.print(
@@ -34,10 +56,11 @@ def _optimize(file: Path, policy, out, resume) -> tuple[Path, dict]:
     run_dir = Path(resume) if resume else RunFolder.named(exp.output, file, "optimize", out).path
 
     def started() -> None:  # after every check that can refuse the run
-        console.print(f"optimising {exp.robot.type} for {exp.objective.type}; run folder {run_dir}")
+        target = " and ".join(exp.objective_names)
+        console.print(f"optimising {exp.robot.type} for {target}; run folder {run_dir}")
 
     try:
-        with OptimizeView(console, exp.design_names, exp.objective.type) as view:
+        with OptimizeView(console, exp.design_names, exp.objective_names[0]) as view:
             summary = run_optimize(
                 exp,
                 run_dir,

@@ -229,7 +229,9 @@ class ExperimentBase(Section):
         for entry in robot["design"]:
             if isinstance(entry, dict) and isinstance(entry.get("type"), str):
                 default = info.cls.design_defaults.get(entry["type"])
-                if default is not None:
+                if entry.get("choices") is not None:
+                    entry = _with_choices(entry, default)
+                elif default is not None:
                     entry = {**default.model_dump(), **entry}
             design.append(entry)
         return {**data, "robot": {**robot, "design": design}}
@@ -247,9 +249,59 @@ class ExperimentBase(Section):
             )
         return self
 
+    @model_validator(mode="after")
+    def _objectives_and_their_optimiser(self):
+        names = [o.type for o in self.objectives]
+        if not names:
+            raise ValueError("objective is an empty list; give one objective or several")
+        dupes = sorted({n for n in names if names.count(n) > 1})
+        if dupes:
+            raise ValueError(f"objective lists {', '.join(dupes)} more than once; keep one")
+        optimizer = self.registry.kinds["optimizers"].get(getattr(self.optimizer, "type", None))
+        if len(names) > 1 and optimizer is not None and not optimizer.cls.multi_objective:
+            able = sorted(
+                n for n, i in self.registry.kinds["optimizers"].items() if i.cls.multi_objective
+            )
+            raise ValueError(
+                f"optimizer {optimizer.name} takes one objective, and objective lists "
+                f"{len(names)} ({', '.join(names)}); choose one that takes several: "
+                f"{', '.join(able)}"
+            )
+        return self
+
+    @property
+    def objectives(self) -> list:
+        """The objective sections: one, or several for a Pareto front (the first is the
+        cost a single-objective report shows)."""
+        return list(self.objective) if isinstance(self.objective, list) else [self.objective]
+
+    @property
+    def objective_names(self) -> list[str]:
+        return [o.type for o in self.objectives]
+
     @property
     def design_names(self) -> list[str]:
         return [entry.name for entry in self.robot.design]
+
+
+def _with_choices(entry: dict, default) -> dict:
+    """A catalogue entry: no low or high of its own; the nominal defaults to the choice
+    nearest the robot's nominal."""
+    choices = entry["choices"]
+    numbers = (
+        [c for c in choices if isinstance(c, int | float)] if isinstance(choices, list) else []
+    )
+    # a catalogue's own bounds (as a validated experiment writes them back) are no conflict
+    own = {"low": min(numbers), "high": max(numbers)} if numbers else {}
+    both = [k for k in ("low", "high") if k in entry and entry[k] != own.get(k)]
+    if both:
+        raise ValueError(
+            f"robot.design {entry['type']}: give choices or {' and '.join(both)}, not both "
+            "(the bounds of a catalogue are its smallest and largest choice)"
+        )
+    if "nominal" in entry or not numbers or default is None:
+        return entry
+    return {**entry, "nominal": min(numbers, key=lambda c: abs(c - default.nominal))}
 
 
 LEGACY_MODES = {"specialised": "specialised", "naive": "naive", "meta": "fomaml"}
@@ -315,6 +367,8 @@ def build_experiment_model(registry: Registry) -> type[ExperimentBase]:
     ):
         extra = robot_extra if kind == "robots" else None
         union = _union(registry, kind, extra)
+        if union is not None and kind == "objectives":  # one, or a list for a Pareto front
+            union = union | list[union]
         if union is None:
             fields[key] = (dict | None, Field(None, description=f"No {kind} plugin installed."))
         else:

@@ -20,6 +20,7 @@ from legforge.api.registry import get_registry
 from legforge.config.overrides import override
 from legforge.config.schema import Experiment
 from legforge.design.generation import EvaluatorSetup, split
+from legforge.design.pareto import cost_vector, hypervolume, non_dominated
 from legforge.learn.policy import load_policy
 from legforge.runs.folder import RunFolder
 from legforge.sim.builders import design_dims
@@ -53,6 +54,7 @@ def make_optimizer(exp: Experiment, registry=None):
         high=[d.high for d in dims],
         nominal=[d.nominal for d in dims],
         seed=exp.seed,
+        choices=[d.choices for d in dims],
     )
 
 
@@ -82,8 +84,8 @@ def _setup(exp: Experiment, policy_name: str | None, objectives: list[dict] | No
                 "the policy has never seen those designs. Keep the bounds within it, or train "
                 "a policy over the wider range."
             )
-    if objectives is None:
-        objectives = [exp.objective.model_dump(mode="json")]
+    if objectives is None:  # all of them: the first is the single-objective cost
+        objectives = [o.model_dump(mode="json") for o in exp.objectives]
     # the policy's own MDP and networks: it is scored under what it was trained under
     exp = override(
         exp,
@@ -211,7 +213,11 @@ def _loop(exp: Experiment, folder, optimizer, executor, pol, recorded, progress)
 
             run_tasks(executor, [designs[i] for i in todo], exp.seed, record)
         generation = [recorded[(g, i)] for i in range(len(designs))]
-        optimizer.tell(designs, [r["cost"] for r in generation])
+        names = exp.objective_names
+        if len(names) == 1:
+            optimizer.tell(designs, [r["cost"] for r in generation])
+        else:  # one cost vector per design, the optimiser's multi-objective mode
+            optimizer.tell(designs, [cost_vector(r, names) for r in generation])
         folder.save_optimizer(g, optimizer)
         history.extend(generation)
         if progress:
@@ -241,8 +247,8 @@ def _summary(exp: Experiment, folder, executor, history, policy) -> dict:
     improvement = (
         100.0 * (nominal["cost"] - best["cost"]) / nominal["cost"] if nominal["cost"] > 0 else None
     )
-    return {
-        "objective": exp.objective.type,
+    summary = {
+        "objective": exp.objective_names[0],
         "names": exp.design_names,
         "best_design": dict(zip(exp.design_names, best["design"], strict=True)),
         "best_cost": best["cost"],
@@ -259,6 +265,27 @@ def _summary(exp: Experiment, folder, executor, history, policy) -> dict:
             "seed": exp.seed,
         },
     }
+    names = exp.objective_names
+    if len(names) > 1:
+        reference = cost_vector(nominal, names)
+        front = non_dominated(history, names)
+        summary["objectives"] = names
+        summary["nominal_costs"] = dict(zip(names, reference, strict=True))
+        summary["pareto_front"] = [
+            {
+                "design": dict(zip(exp.design_names, r["design"], strict=True)),
+                "costs": dict(zip(names, cost_vector(r, names), strict=True)),
+                "generation": r["generation"],
+                "index": r["index"],
+            }
+            for r in sorted(front, key=lambda r: cost_vector(r, names))
+        ]
+        summary["hypervolume_reference"] = "the nominal design's costs (nominal_costs)"
+        summary["hypervolume"] = [
+            hypervolume([r for r in history if r["generation"] <= g], names, reference)
+            for g in range(max(r["generation"] for r in history) + 1)
+        ]
+    return summary
 
 
 def costmap(
@@ -279,7 +306,10 @@ def costmap(
     dims = design_dims(exp, registry)
     if len(dims) != 2:
         raise UserError("costmap needs a 2-D design space.")
-    axes = [np.linspace(d.low, d.high, n) for d, n in zip(dims, grid, strict=True)]
+    axes = [  # a catalogue's axis is its choices
+        np.asarray(d.choices, float) if d.choices else np.linspace(d.low, d.high, n)
+        for d, n in zip(dims, grid, strict=True)
+    ]
     designs = [np.array([x, y]) for y in axes[1] for x in axes[0]]
     done = []
 

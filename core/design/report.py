@@ -8,6 +8,7 @@ import numpy as np
 
 from legforge.api.errors import UserError
 from legforge.design.generation import WORST_COST
+from legforge.design.pareto import cost_vector
 from legforge.runs.atomic import atomic_write_bytes
 from legforge.runs.folder import RunFolder
 
@@ -84,6 +85,28 @@ def plot_designs(evaluations, names, best, nominal, path: Path) -> Path:
     return _save(fig, path)
 
 
+def plot_front(evaluations: list[dict], summary: dict, path: Path) -> Path:
+    """Two objectives: every evaluated design's costs, the front, the nominal design."""
+    plt = _plt()
+    x_name, y_name = summary["objectives"]
+    fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
+    points = np.array([cost_vector(r, [x_name, y_name]) for r in evaluations])
+    gens = np.array([r["generation"] for r in evaluations])
+    sc = ax.scatter(points[:, 0], points[:, 1], c=gens, cmap="viridis", s=14, alpha=0.7)
+    fig.colorbar(sc, ax=ax, label="generation")
+    front = np.array(
+        sorted((m["costs"][x_name], m["costs"][y_name]) for m in summary["pareto_front"])
+    )
+    ax.step(front[:, 0], front[:, 1], "r-", where="post", lw=1.5, label="Pareto front")
+    ax.plot(front[:, 0], front[:, 1], "r*", ms=10)
+    nominal = summary["nominal_costs"]
+    ax.plot(nominal[x_name], nominal[y_name], "kx", ms=10, mew=2, label="nominal design")
+    ax.set_xlabel(x_name)
+    ax.set_ylabel(y_name)
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
 def report(run_dir: Path, costmap_dir: Path | None = None) -> dict:
     """Make the run folder's plots; return what the tables show."""
     folder = RunFolder(run_dir)
@@ -99,6 +122,8 @@ def report(run_dir: Path, costmap_dir: Path | None = None) -> dict:
         raise UserError(f"{folder.path}: neither evaluations.jsonl nor costmap.json holds results.")
     # a candidate that could not be scored carries the worst cost: plotted by its reason only
     evaluations = [r for r in evaluations if r["cost"] < WORST_COST] or evaluations
+    if evaluations and summary is not None and len(summary.get("objectives", [])) == 2:
+        plots.append(plot_front(evaluations, summary, folder.path / "pareto_front.png"))
     if evaluations and summary is not None:
         names = summary["names"]
         label = summary["objective"]

@@ -23,6 +23,7 @@ def design_dims(
             e.high,
             e.nominal,
             tuple(observed[e.name]) if e.name in observed else None,
+            tuple(e.choices) if getattr(e, "choices", None) else None,
         )
         for e in exp.robot.design
     ]

@@ -29,6 +29,8 @@ class DesignDim:
     high: float
     nominal: float
     observed: tuple[float, float] | None = None
+    choices: tuple[float, ...] | None = None
+    """A catalogue's allowed values (None: any value in [low, high])."""
     """The range the policy observes the value in, scaled to [-1, 1]: the range it was trained
     over (default: [low, high]). An optimisation may search a narrower box than that."""
 

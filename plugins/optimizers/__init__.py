@@ -1,7 +1,11 @@
 """Built-in optimizers on ask / tell: CMA-ES, any nevergrad optimizer by name, and a grid.
 
 Candidates are searched in the design box scaled to [-1, 1]; the nominal design is
-the starting point. Designs handed out and taken back are in the user's units.
+the starting point. Designs handed out and taken back are in the user's units. A
+catalogue parameter (``choices``) is nevergrad's ordered ``TransitionChoice``, so only its
+values are proposed. Several objectives go to nevergrad's multi-objective mode: ``tell``
+takes the vector of costs, which nevergrad turns into a hypervolume-based pseudo-loss for
+the optimiser (CMA-ES among them) and keeps the Pareto front of.
 """
 
 from __future__ import annotations
@@ -20,6 +24,8 @@ from legforge.api import Optimizer, OptimizerConfig
 class _Nevergrad(Optimizer):
     """Shared ask / tell over a nevergrad optimizer in the normalised box."""
 
+    multi_objective = True
+
     @abc.abstractmethod
     def _make(self, parametrization) -> ng.optimizers.base.Optimizer:
         """The nevergrad optimizer over ``parametrization``."""
@@ -32,8 +38,39 @@ class _Nevergrad(Optimizer):
         self._asked: list = []
         self._best = (np.inf, self.nominal.copy())
 
-    def _parametrization(self):
-        return ng.p.Array(init=self._to_unit(self.nominal), lower=-1.0, upper=1.0)
+    def _parametrization(self, bounded: bool = True):
+        if all(c is None for c in self.choices):
+            unit = self._to_unit(self.nominal)
+            return (
+                ng.p.Array(init=unit, lower=-1.0, upper=1.0) if bounded else ng.p.Array(init=unit)
+            )
+        parts = []
+        for i, choices in enumerate(self.choices):
+            if choices is None:
+                unit = float(self._to_unit(self.nominal)[i])
+                parts.append(
+                    ng.p.Scalar(init=unit, lower=-1.0, upper=1.0)
+                    if bounded
+                    else ng.p.Scalar(init=unit)
+                )
+            else:
+                choice = ng.p.TransitionChoice(list(choices))
+                choice.value = float(self.nominal[i])
+                parts.append(choice)
+        return ng.p.Tuple(*parts)
+
+    def _design(self, value) -> np.ndarray:
+        """A candidate's value in the user's units (catalogue values as they are)."""
+        if not isinstance(value, tuple):
+            return self._from_unit(value)
+        unit = np.array(
+            [0.0 if c is not None else v for v, c in zip(value, self.choices, strict=True)]
+        )
+        design = self._from_unit(unit)
+        for i, (v, c) in enumerate(zip(value, self.choices, strict=True)):
+            if c is not None:
+                design[i] = float(v)
+        return design
 
     def _to_unit(self, x):
         return 2.0 * (np.asarray(x, float) - self.low) / (self.high - self.low) - 1.0
@@ -43,15 +80,16 @@ class _Nevergrad(Optimizer):
 
     def ask(self):
         self._asked = [self._opt.ask() for _ in range(self.config.population)]
-        return [self._from_unit(c.value) for c in self._asked]
+        return [self._design(c.value) for c in self._asked]
 
     def tell(self, designs, costs):
         if len(costs) != len(self._asked):
             raise ValueError(f"told {len(costs)} costs for {len(self._asked)} asked designs")
         for cand, design, cost in zip(self._asked, designs, costs, strict=True):
-            self._opt.tell(cand, float(cost))
-            if cost < self._best[0]:
-                self._best = (float(cost), np.asarray(design, float))
+            vector = np.atleast_1d(np.asarray(cost, dtype=float))
+            self._opt.tell(cand, float(vector[0]) if vector.size == 1 else vector.tolist())
+            if vector[0] < self._best[0]:  # the first objective's best (recommend)
+                self._best = (float(vector[0]), np.asarray(design, float))
         self._asked = []
 
     def recommend(self):
@@ -74,7 +112,7 @@ class CMAES(_Nevergrad):
         # Unbounded, so that the initial step is sigma times the half-width of the box
         # (nevergrad's bounded arrays shrink it about threefold); proposals outside the
         # box are clipped to it when evaluated, and told with the clipped design's cost.
-        return ng.p.Array(init=self._to_unit(self.nominal))
+        return super()._parametrization(bounded=False)
 
     def _make(self, param):
         family = ng.families.ParametrizedCMA(
@@ -124,6 +162,7 @@ class Grid(Optimizer):
 
     name = "grid"
     Config = GridConfig
+    multi_objective = True  # it only asks: every cost vector is recorded, none steers it
 
     def __init__(self, config=None, **kwargs):
         super().__init__(config, **kwargs)
@@ -132,8 +171,11 @@ class Grid(Optimizer):
         counts = [points] * dims if isinstance(points, int) else list(points)
         if len(counts) != dims:
             raise ValueError(f"grid.points has {len(counts)} entries for {dims} parameters")
-        bounds = zip(self.low, self.high, counts, strict=True)
-        axes = [np.linspace(lo, hi, n) for lo, hi, n in bounds]
+        bounds = zip(self.low, self.high, counts, self.choices, strict=True)
+        axes = [
+            np.asarray(c, float) if c is not None else np.linspace(lo, hi, n)
+            for lo, hi, n, c in bounds
+        ]
         self.points = [np.array(p) for p in itertools.product(*axes)]
         self._done = False
         self._best = (np.inf, self.nominal.copy())
@@ -144,8 +186,9 @@ class Grid(Optimizer):
     def tell(self, designs, costs):
         self._done = True
         for design, cost in zip(designs, costs, strict=True):
-            if cost < self._best[0]:
-                self._best = (float(cost), np.asarray(design, float))
+            first = float(np.atleast_1d(cost)[0])
+            if first < self._best[0]:
+                self._best = (first, np.asarray(design, float))
 
     def recommend(self):
         return self._best[1].copy()
