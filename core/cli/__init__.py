@@ -68,6 +68,13 @@ def validate(file: Path = typer.Argument(..., help="Experiment YAML file.")):
 
     try:
         exp = load_experiment(file)
+        if exp.policy:  # the policy it names must fit it (robot, design space and range)
+            from legforge.design.optimization import fitting_policy
+
+            try:
+                fitting_policy(exp)
+            except UserError as exc:
+                raise UserError(f"{file}, key policy ({exp.policy}): {exc}") from None
     except UserError as exc:
         fail(exc)
     space = ", ".join(

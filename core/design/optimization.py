@@ -58,8 +58,10 @@ def make_optimizer(exp: Experiment, registry=None):
     )
 
 
-def _setup(exp: Experiment, policy_name: str | None, objectives: list[dict] | None = None):
-    """What each worker builds its evaluator from, and the policy it scores with."""
+def fitting_policy(exp: Experiment, policy_name: str | None = None):
+    """The policy an optimisation scores with, or a UserError: it must be for the
+    experiment's robot and design parameters, and its training range must hold the
+    experiment's bounds (or catalogue choices)."""
     name = policy_name or exp.policy
     if not name:
         raise UserError(
@@ -84,6 +86,13 @@ def _setup(exp: Experiment, policy_name: str | None, objectives: list[dict] | No
                 "the policy has never seen those designs. Keep the bounds within it, or train "
                 "a policy over the wider range."
             )
+    return policy
+
+
+def _setup(exp: Experiment, policy_name: str | None, objectives: list[dict] | None = None):
+    """What each worker builds its evaluator from, and the policy it scores with."""
+    policy = fitting_policy(exp, policy_name)
+    trained_over = {d["name"]: (d["low"], d["high"]) for d in policy.payload["design_space"]}
     if objectives is None:  # all of them: the first is the single-objective cost
         objectives = [o.model_dump(mode="json") for o in exp.objectives]
     # the policy's own MDP and networks: it is scored under what it was trained under

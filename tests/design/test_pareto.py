@@ -151,3 +151,14 @@ def test_choices_outside_the_policys_training_range_are_refused(write_exp):
     exp = load_experiment(write_exp("wide-catalogue", robot=data))
     with pytest.raises(UserError, match=r"shank_length_scale: the bounds \[0.5, 1\] reach outside"):
         _setup(exp, None)
+
+
+def test_validate_refuses_choices_outside_the_named_policys_range(write_yaml):
+    from ..conftest import run_cli
+
+    text = VALID.replace(
+        "    - type: shank_length_scale\n",
+        "    - {type: shank_length_scale, choices: [0.5, 1.0]}\npolicy: custom_quadruped-2d-flat\n",
+    )
+    r = run_cli("validate", write_yaml(text))
+    assert r.returncode == 2 and "key policy" in r.stderr and "reach outside [0.6, 1.4]" in r.stderr
