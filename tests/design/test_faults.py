@@ -179,11 +179,12 @@ def test_a_diverging_simulation_gives_the_worst_cost_with_its_reason(
 # --- the main process killed, damaged files ---------------------------------------------
 
 
-def _kill_and_resume(path, out, delay):
+def _kill_and_resume(path, out, delay, env=None, between=None):
     proc = subprocess.Popen(
         [sys.executable, "-m", "legforge.cli", "optimize", str(path), "--out", str(out)],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
+        env=env,
     )
     deadline = time.time() + 120
     while not (out / "config.yaml").exists() and time.time() < deadline:
@@ -191,7 +192,41 @@ def _kill_and_resume(path, out, delay):
     time.sleep(delay)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    return run_cli("optimize", path, "--resume", out)
+    if between is not None:
+        between()
+    return run_cli("optimize", path, "--resume", out, env=env)
+
+
+def test_sigkill_with_ray_workers_then_resume_leaves_no_ray_daemon(write, reference, tmp_path):
+    """The killed run's local Ray instance is stopped by the resume, which ends with the
+    reference's costs."""
+    pytest.importorskip("ray")
+    from legforge.plugins.executors.ray import _alive, _session_pids
+
+    records = tmp_path / "ray-records"
+    env = {**os.environ, "LEGFORGE_RAY_RECORDS": str(records)}
+    path = write("ray-kill", executor=EXECUTORS["ray"])
+    out = tmp_path / "run"
+    left = {}
+
+    def look():  # what the killed run left
+        found = [json.loads(f.read_text()) for f in records.glob("*.json")]
+        left["sessions"] = [r["session"] for r in found]
+        left["pids"] = [p for r in found for p in r["pids"]]
+        left["alive"] = [p for p in left["pids"] if _alive(p)]
+        left["alive"] += [p for s in left["sessions"] for p in _session_pids(s) if _alive(p)]
+
+    deadline = time.time() + 120
+    proc_started = time.time()
+    r = _kill_and_resume(path, out, delay=12.0, env=env, between=look)
+    assert time.time() < deadline + proc_started
+    assert r.returncode == 0, r.stderr
+    assert costs(out) == reference
+    assert left["pids"], "the killed run recorded no Ray instance"
+    survivors = [p for p in left["pids"] if _alive(p)]
+    survivors += [p for s in left["sessions"] for p in _session_pids(s) if _alive(p)]
+    assert not survivors  # none of its daemons or workers outlived the resume
+    assert not list(records.glob("*.json"))  # the resumed run's own instance shut down
 
 
 @pytest.mark.parametrize("seed", [5, 17, 29])
