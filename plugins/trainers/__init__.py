@@ -68,6 +68,38 @@ class MetaConfig(PluginConfig):
     )
 
 
+def meta_update(run, meta: MetaConfig, task_step) -> Stats:
+    """One outer update: for each of M sampled designs, K inner PPO updates from theta (the
+    scoring's adaptation: a fresh Adam); ``task_step(theta, adapted) -> (start, end)`` says
+    which displacement of that task moves theta; theta += beta * mean(end - start).
+    Normaliser statistics are taken from the last task."""
+    learner, env = run.learner, run.env
+    theta = learner.state()
+    names = parameter_names(learner)
+    deltas = {
+        part: {k: torch.zeros_like(theta[part][k]) for k in names[part]}
+        for part in ("actor", "critic")
+    }
+    total = Stats()
+    for design in run.sample_designs(meta.meta_batch):
+        env.set_designs(np.tile(design, (run.exp.training.num_envs, 1)))
+        prepare(learner, theta, meta.inner_learning_rate)
+        seed = int(run.rng.integers(2**31))
+        for s in adapt_together(env, [learner], meta.inner_steps, seed)[0]:
+            total.add(s)
+        learner.refresh_obs()
+        start, end = task_step(theta, learner.state(), total)
+        for part in ("actor", "critic"):
+            for k in names[part]:
+                deltas[part][k] += (end[part][k] - start[part][k]) / meta.meta_batch
+    new = learner.state()
+    for part in ("actor", "critic"):
+        for k in names[part]:
+            new[part][k] = theta[part][k] + meta.outer_step * deltas[part][k]
+    learner.load(new, optimizer=False)
+    return total
+
+
 class FOMAML(TrainingAlgorithm):
     """First-order MAML (the paper's meta-learner): theta moves by the post-adaptation steps."""
 
@@ -76,35 +108,15 @@ class FOMAML(TrainingAlgorithm):
     cuts_episodes = True  # each task resets every robot onto its design
 
     def iteration(self, run) -> Stats:
-        meta, t = self.config, run.exp.training
-        learner, env = run.learner, run.env
-        theta = learner.state()
-        names = parameter_names(learner)
-        deltas = {
-            part: {k: torch.zeros_like(theta[part][k]) for k in names[part]}
-            for part in ("actor", "critic")
-        }
-        total = Stats()
-        for design in run.sample_designs(meta.meta_batch):
-            env.set_designs(np.tile(design, (t.num_envs, 1)))
-            prepare(learner, theta, meta.inner_learning_rate)
-            seed = int(run.rng.integers(2**31))
-            for s in adapt_together(env, [learner], meta.inner_steps, seed)[0]:
-                total.add(s)
-            learner.refresh_obs()
-            adapted = learner.state()
-            learner.set_learning_rate(t.learning_rate)
-            total.add(learner.iteration())  # post-adaptation rollout and PPO step
-            post = learner.state()
-            for part in ("actor", "critic"):
-                for k in names[part]:
-                    deltas[part][k] += (post[part][k] - adapted[part][k]) / meta.meta_batch
-        new = learner.state()  # normaliser buffers from the last task
-        for part in ("actor", "critic"):
-            for k in names[part]:
-                new[part][k] = theta[part][k] + meta.outer_step * deltas[part][k]
-        learner.load(new, optimizer=False)
-        return total.mean_over(meta.meta_batch * (meta.inner_steps + 1))
+        learner = run.learner
+
+        def post_adaptation_step(theta, adapted, total):
+            learner.set_learning_rate(run.exp.training.learning_rate)
+            total.add(learner.iteration())  # a fresh rollout with theta_i', one PPO step
+            return adapted, learner.state()
+
+        total = meta_update(run, self.config, post_adaptation_step)
+        return total.mean_over(self.config.meta_batch * (self.config.inner_steps + 1))
 
 
 class Reptile(TrainingAlgorithm):
@@ -115,31 +127,8 @@ class Reptile(TrainingAlgorithm):
     cuts_episodes = True
 
     def iteration(self, run) -> Stats:
-        meta, learner, env = self.config, run.learner, run.env
-        theta = learner.state()
-        names = parameter_names(learner)
-        deltas = {
-            part: {k: torch.zeros_like(theta[part][k]) for k in names[part]}
-            for part in ("actor", "critic")
-        }
-        total = Stats()
-        for design in run.sample_designs(meta.meta_batch):
-            env.set_designs(np.tile(design, (run.exp.training.num_envs, 1)))
-            prepare(learner, theta, meta.inner_learning_rate)
-            seed = int(run.rng.integers(2**31))
-            for s in adapt_together(env, [learner], meta.inner_steps, seed)[0]:
-                total.add(s)
-            learner.refresh_obs()
-            adapted = learner.state()
-            for part in ("actor", "critic"):
-                for k in names[part]:
-                    deltas[part][k] += (adapted[part][k] - theta[part][k]) / meta.meta_batch
-        new = learner.state()  # normaliser buffers from the last task
-        for part in ("actor", "critic"):
-            for k in names[part]:
-                new[part][k] = theta[part][k] + meta.outer_step * deltas[part][k]
-        learner.load(new, optimizer=False)
-        return total.mean_over(meta.meta_batch * meta.inner_steps)
+        total = meta_update(run, self.config, lambda theta, adapted, total: (theta, adapted))
+        return total.mean_over(self.config.meta_batch * self.config.inner_steps)
 
 
 @hookimpl
