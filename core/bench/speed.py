@@ -233,6 +233,7 @@ def bench_optimize(
             "total": floor,
         },
         "above_floor": per_candidate / floor,
+        "ppo_update_share": split["update"] / per_candidate,  # of a candidate's wall time
         "full_run_h": (generations * population + 1) * per_candidate / 3600,
     }
 
