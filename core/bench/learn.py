@@ -67,12 +67,11 @@ def bench_learn(
             )
             row = {"samples": run.samples, "train_wall_s": train_s, **score}
             curve.append(row)
-            if out is not None:  # the curve so far survives a stopped benchmark
+            if out is not None:  # the curve and the policy so far survive a stopped benchmark
                 RunFolder(out).write_json("learning_curve.json", {"curve": curve})
+                run.save()
             if progress:
                 progress(row)
-        if out is not None:
-            run.save()
     reached = {}
     for threshold in THRESHOLDS_MPS:
         hit = next((r for r in curve if (r["steady_vel_error_mps"] or np.inf) <= threshold), None)
