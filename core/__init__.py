@@ -16,9 +16,9 @@ _API = ("load_experiment", "optimize", "costmap", "train", "evaluate", "adapt", 
 
 def __getattr__(name: str):
     if name in _API:
-        from legforge import workflows
+        import importlib
 
-        return getattr(workflows, name)
+        return getattr(importlib.import_module("legforge.workflows"), name)
     raise AttributeError(f"module 'legforge' has no attribute {name!r}")
 
 

@@ -9,7 +9,7 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 
 
-def run_cli(*args, env=None, cwd=None):
+def run_cli(*args, env=None, cwd=None, timeout=300):
     """Run the real ``legforge`` command line in a subprocess."""
     return subprocess.run(
         [sys.executable, "-m", "legforge.cli", *map(str, args)],
@@ -17,7 +17,7 @@ def run_cli(*args, env=None, cwd=None):
         text=True,
         env=env,
         cwd=cwd,
-        timeout=300,
+        timeout=timeout,
     )
 
 

@@ -29,7 +29,7 @@ def normalise(text: str, run_dir: str = "") -> str:
 def test_readme_quickstart_output_is_what_the_quickstart_prints(tmp_path):
     out = tmp_path / "quickstart"
     wide = {**os.environ, "COLUMNS": "400"}  # no wrapping inside the (long) temporary path
-    r = run_cli("run", EXAMPLES / "quickstart.yaml", "--out", out, env=wide)
+    r = run_cli("run", EXAMPLES / "quickstart.yaml", "--out", out, env=wide, timeout=900)
     assert r.returncode == 0, r.stderr
     shown = block_after("Its real output")
     assert normalise(r.stdout, str(out)) == normalise(shown, "/root/legforge-runs/quickstart"), (

@@ -22,7 +22,7 @@ import torch
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
-from legforge.config.schema import EnvironmentConfig
+from legforge.config.environment import EnvironmentConfig
 from legforge.sim import gait, motors, observations, rewards, terminations
 from legforge.sim.backend import Backend
 from legforge.sim.commands import Commands

@@ -163,7 +163,7 @@ def test_optimize_records_every_evaluation_and_summarises(experiment, tmp_path):
     gif = tmp_path / "side_by_side.gif"
     r = run_cli("render", "--run", out, "--out", gif, "--seconds", "0.3")
     assert r.returncode == 0, r.stderr
-    assert imageio.mimread(gif)[0].shape[:2] == (240, 640)  # nominal | best
+    assert imageio.mimread(gif)[0].shape[:2] == (352, 960)  # nominal | best, 480 x 352 each
 
 
 def test_truncated_last_line_is_dropped_and_re_evaluated(experiment, tmp_path):

@@ -356,11 +356,15 @@ def test_resume_keeps_each_robots_curriculum_row(tiny, tmp_path):
     trainer = TrainingRun(with_algorithm(exp, "specialised"), tmp_path / "run")
     rows = np.arange(trainer.env.num_envs) % len(trainer.factory.ground.levels)
     trainer.env.level[:] = rows
+    trainer.env.reset()  # every robot on its row
+    trainer.step()  # and walking
     payload = trainer.payload()
     resumed = TrainingRun(with_algorithm(exp, "specialised"), tmp_path / "run", resume=payload)
-    assert np.array_equal(resumed.env.level, rows)
-    centre_y = resumed.factory.ground.tile_centre(rows, np.zeros_like(rows))[:, 1]
-    assert np.all(np.abs(resumed.env.qpos[:, 1] - centre_y) <= 1.0 + 1e-9)  # on its row
+    assert np.array_equal(resumed.env.level, trainer.env.level)
+    # each robot where it was, mid-episode, not respawned
+    np.testing.assert_array_equal(resumed.env.qpos, trainer.env.qpos)
+    assert torch.equal(resumed.env.episode_length_buf, trainer.env.episode_length_buf)
+    assert resumed.env.episode_length_buf.min() > 0
 
 
 def test_cut_episodes_do_not_move_the_curriculum_and_meta_draws_rows(tiny, tmp_path):

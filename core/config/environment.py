@@ -1,0 +1,65 @@
+"""The ``environment`` section: the policy's MDP where it departs from fixed choices."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+
+class Section(BaseModel):
+    """Base of every section of an experiment file: unknown keys are errors."""
+
+    model_config = ConfigDict(extra="forbid")
+
+
+ENVIRONMENT_PRESETS: dict[str, dict[str, float]] = {
+    # the paper's action scaling (Lee et al. 2020's generator) and tracking kernels
+    "paper": {
+        "frequency_scale_hz": 1.0,
+        "residual_scale_m": 0.05,
+        "linear_tracking_k": 1.5,
+        "yaw_tracking_k": 2.0,
+    },
+    # ../shared/LEARNING-PILOT.md: finer frequency steps, larger residuals, kernels that pay
+    # 70% (not 87%) at 0.3 m/s error; 0.33 m/s after 5M samples where paper took 20M
+    "sharp": {
+        "frequency_scale_hz": 0.3,
+        "residual_scale_m": 0.1,
+        "linear_tracking_k": 4.0,
+        "yaw_tracking_k": 4.0,
+    },
+}
+
+
+class EnvironmentConfig(Section):
+    """The policy's MDP where it departs from fixed choices: action scaling, tracking kernels.
+
+    A policy is trained and scored under one environment: optimisation, evaluation and
+    adaptation take this section from the policy's checkpoint. ``preset`` fills every key
+    (``paper``: the paper's; ``sharp``: the learning pilot's), a key given beside it wins.
+    """
+
+    preset: Literal["paper", "sharp"] = Field(
+        "paper", description="Named settings: paper (the paper's) or sharp (the pilot's)."
+    )
+    frequency_scale_hz: float = Field(
+        1.0, gt=0, description="Gait frequency offset per unit of policy output, Hz."
+    )
+    residual_scale_m: float = Field(
+        0.05, gt=0, description="Foot position residual per unit of policy output, m."
+    )
+    linear_tracking_k: float = Field(
+        1.5, gt=0, description="r_v = exp(-k |v_xy_cmd - v_xy|^2), k in (m/s)^-2."
+    )
+    yaw_tracking_k: float = Field(
+        2.0, gt=0, description="r_w = exp(-k (w_z_cmd - w_z)^2), k in (rad/s)^-2."
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _preset(cls, data: Any) -> Any:
+        if not isinstance(data, dict):
+            return data
+        preset = data.get("preset", "paper")
+        return {**ENVIRONMENT_PRESETS.get(preset, {}), **data}
