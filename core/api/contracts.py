@@ -154,7 +154,9 @@ class TrainingAlgorithm(Plugin):
     ``exp``, the batched environment ``env`` over the training terrains (every robot at the
     nominal design), the rsl-rl PPO ``learner`` on it, the model ``factory``, the run's numpy
     ``rng`` and ``sample_designs(n)``. It calls ``start(run)`` once before the first
-    iteration of a new run, ``resumed(run)`` after a checkpoint was restored, then
+    iteration of a new run, ``resumed(run)`` after a checkpoint of an older legforge was
+    restored (today's checkpoints hold every environment's state, so a resume goes on
+    without it), then
     ``iteration(run)`` until the budget is spent, and checkpoints the learner and the random
     streams. The algorithm's options are its ``Config``, written beside the common training
     keys (``training: {type: NAME, iterations: ..., OPTION: ...}``).

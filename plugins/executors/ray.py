@@ -173,16 +173,17 @@ def record_instance(ray) -> Path | None:
 
 
 def _alive(pid: int) -> bool:
+    """The process exists and is not a zombie (a stopped daemon nobody has reaped yet)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:
         return True
-    return (
-        not Path(f"/proc/{pid}/stat").exists()
-        or Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
-    )
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+    except OSError:  # gone meanwhile, or no /proc: os.kill said it exists
+        return Path(f"/proc/{pid}").exists() or not Path("/proc").exists()
 
 
 def _session_pids(session: str) -> list[int]:
