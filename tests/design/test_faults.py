@@ -179,7 +179,9 @@ def test_a_diverging_simulation_gives_the_worst_cost_with_its_reason(
 # --- the main process killed, damaged files ---------------------------------------------
 
 
-def _kill_and_resume(path, out, delay, env=None, between=None):
+def _kill_and_resume(path, out, delay, env=None, between=None, ready=None):
+    """Start an optimisation, SIGKILL it ``delay`` seconds after its run folder exists (and,
+    given ``ready``, after ``ready()`` turns true), then resume it."""
     proc = subprocess.Popen(
         [sys.executable, "-m", "legforge.cli", "optimize", str(path), "--out", str(out)],
         stdout=subprocess.DEVNULL,
@@ -187,7 +189,8 @@ def _kill_and_resume(path, out, delay, env=None, between=None):
         env=env,
     )
     deadline = time.time() + 120
-    while not (out / "config.yaml").exists() and time.time() < deadline:
+    started = ready or (lambda: True)
+    while not ((out / "config.yaml").exists() and started()) and time.time() < deadline:
         time.sleep(0.05)
     time.sleep(delay)
     proc.send_signal(signal.SIGKILL)
@@ -216,10 +219,10 @@ def test_sigkill_with_ray_workers_then_resume_leaves_no_ray_daemon(write, refere
         left["alive"] = [p for p in left["pids"] if _alive(p)]
         left["alive"] += [p for s in left["sessions"] for p in _session_pids(s) if _alive(p)]
 
-    deadline = time.time() + 120
-    proc_started = time.time()
-    r = _kill_and_resume(path, out, delay=12.0, env=env, between=look)
-    assert time.time() < deadline + proc_started
+    # killed once its Ray instance is recorded (slow machines take well over 10 s to start
+    # Ray) and its workers had a few seconds to start candidates
+    recorded = lambda: any(records.glob("*.json"))  # noqa: E731
+    r = _kill_and_resume(path, out, delay=4.0, env=env, between=look, ready=recorded)
     assert r.returncode == 0, r.stderr
     assert costs(out) == reference
     assert left["pids"], "the killed run recorded no Ray instance"
