@@ -13,13 +13,14 @@ class Section(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
-ENVIRONMENT_PRESETS: dict[str, dict[str, float]] = {
+ENVIRONMENT_PRESETS: dict[str, dict[str, float | bool]] = {
     # the paper's action scaling (Lee et al. 2020's generator) and tracking kernels
     "paper": {
         "frequency_scale_hz": 1.0,
         "residual_scale_m": 0.05,
         "linear_tracking_k": 1.5,
         "yaw_tracking_k": 2.0,
+        "stride": False,
     },
     # ../shared/LEARNING-PILOT.md: finer frequency steps, larger residuals, kernels that pay
     # 70% (not 87%) at 0.3 m/s error; 0.33 m/s after 5M samples where paper took 20M
@@ -28,6 +29,16 @@ ENVIRONMENT_PRESETS: dict[str, dict[str, float]] = {
         "residual_scale_m": 0.1,
         "linear_tracking_k": 4.0,
         "yaw_tracking_k": 4.0,
+        "stride": False,
+    },
+    # sharp, and the trajectory generator strides at the commanded velocity and yaw rate
+    # (MODELS.md, Training recipe): the policy learns corrections, not walking itself
+    "stride": {
+        "frequency_scale_hz": 0.3,
+        "residual_scale_m": 0.1,
+        "linear_tracking_k": 4.0,
+        "yaw_tracking_k": 4.0,
+        "stride": True,
     },
 }
 
@@ -37,11 +48,14 @@ class EnvironmentConfig(Section):
 
     A policy is trained and scored under one environment: optimisation, evaluation and
     adaptation take this section from the policy's checkpoint. ``preset`` fills every key
-    (``paper``: the paper's; ``sharp``: the learning pilot's), a key given beside it wins.
+    (``paper``: the paper's; ``sharp``: the learning pilot's; ``stride``: sharp with a
+    striding generator), a key given beside it wins.
     """
 
-    preset: Literal["paper", "sharp"] = Field(
-        "paper", description="Named settings: paper (the paper's) or sharp (the pilot's)."
+    preset: Literal["paper", "sharp", "stride"] = Field(
+        "paper",
+        description="Named settings: paper (the paper's), sharp (the pilot's), stride "
+        "(sharp with a striding trajectory generator).",
     )
     frequency_scale_hz: float = Field(
         1.0, gt=0, description="Gait frequency offset per unit of policy output, Hz."
@@ -54,6 +68,11 @@ class EnvironmentConfig(Section):
     )
     yaw_tracking_k: float = Field(
         2.0, gt=0, description="r_w = exp(-k (w_z_cmd - w_z)^2), k in (rad/s)^-2."
+    )
+    stride: bool = Field(
+        False,
+        description="The trajectory generator strides at the commanded velocity and yaw "
+        "rate (the paper's only lifts the feet; the policy makes every stride).",
     )
 
     @model_validator(mode="before")

@@ -222,9 +222,19 @@ class BatchEnv(VecEnv):
         lift, self.swing = gait.foot_path(self.phase, self.clearance)
         target = self.stance.copy()
         target[..., 2] += lift
+        if self.environment.stride:
+            target[..., :2] += gait.stride_offset(self.phase, self.frequency, self._foot_velocity())
         target += self.environment.residual_scale_m * a[:, legs:].reshape(n, legs, 3)
         self.foot_target = target.reshape(n, -1)
         return self.geometry.inverse(target).reshape(n, -1)
+
+    def _foot_velocity(self) -> np.ndarray:
+        """The ground speed ``(n, legs, 2)`` the command asks of each stance foot relative to
+        the base: the commanded velocity plus yaw rate x the foot's lever arm (base frame)."""
+        cmd = self.commands.cmd
+        lever = self.geometry.haa_xy + self.stance[..., :2]
+        spin = cmd[:, None, 2:3] * np.stack([-lever[..., 1], lever[..., 0]], axis=-1)
+        return cmd[:, None, :2] + spin
 
     def step(self, actions: torch.Tensor):
         a = np.asarray(actions.detach().cpu().numpy(), dtype=float).clip(-10.0, 10.0)

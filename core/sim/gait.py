@@ -2,7 +2,10 @@
 
 Each foot has a phase generator; the policy offsets its frequency and adds a residual
 to the periodic foot target; inverse kinematics of the design's own leg (its link
-lengths, read from the compiled model) turns foot targets into joint targets.
+lengths, read from the compiled model) turns foot targets into joint targets. The
+periodic target lifts the foot in swing; with ``environment.stride`` it also strides:
+in stance the foot moves back at the speed the command asks of it (base velocity plus
+yaw rate times the foot's lever arm), in swing it returns forward (``stride_offset``).
 Arrays are ``(num_envs, legs, ...)``, legs in the robot's order (``Robot.legs``).
 """
 
@@ -22,10 +25,11 @@ def phase_offsets(legs) -> np.ndarray:
 class LegGeometry:
     """Per-environment leg dimensions, ``(num_envs, legs)`` each, and each knee's sense."""
 
-    def __init__(self, hip_x, hip_y, thigh, shank, knee_sign):
+    def __init__(self, hip_x, hip_y, thigh, shank, knee_sign, haa_xy=None):
         self.hip_x, self.hip_y = hip_x, hip_y  # HAA -> HFE offset in the hip frame
         self.thigh, self.shank = thigh, shank
         self.knee_sign = knee_sign  # (legs,)
+        self.haa_xy = haa_xy  # (num_envs, legs, 2): each HAA joint in the base frame
 
     @classmethod
     def from_models(cls, models, legs) -> LegGeometry:
@@ -34,16 +38,19 @@ class LegGeometry:
         import mujoco
 
         dims = np.zeros((4, len(models), len(legs)))
+        haa_xy = np.zeros((len(models), len(legs), 2))
         for i, m in enumerate(models):
             for j, leg in enumerate(legs):
+                thigh = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, leg.thigh_body)
 
                 def pos(name, m=m):
                     return m.body_pos[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)]
 
-                dims[0, i, j], dims[1, i, j] = pos(leg.thigh_body)[:2]
+                dims[0, i, j], dims[1, i, j] = m.body_pos[thigh][:2]
                 dims[2, i, j] = -pos(leg.shank_body)[2]
                 dims[3, i, j] = -pos(leg.foot_body)[2]
-        return cls(*dims, np.array([leg.knee_sign for leg in legs]))
+                haa_xy[i, j] = m.body_pos[m.body_parentid[thigh]][:2]  # hip body in the base
+        return cls(*dims, np.array([leg.knee_sign for leg in legs]), haa_xy)
 
     def standing_height(self, pose: np.ndarray, foot_radius_m: float) -> np.ndarray:
         """Height of the HAA joints above flat ground at joint angles ``pose (n, legs, 3)``."""
@@ -80,6 +87,20 @@ def foot_path(phase: np.ndarray, clearance_m: np.ndarray) -> tuple[np.ndarray, n
     swing = phase < np.pi
     height = np.where(swing, clearance_m * np.sin(np.minimum(phase, np.pi)), 0.0)
     return height, swing
+
+
+def stride_offset(
+    phase: np.ndarray, frequency_hz: np.ndarray, foot_velocity_xy: np.ndarray
+) -> np.ndarray:
+    """Foot target offset ``(n, legs, 2)`` that strides at ``foot_velocity_xy (n, legs, 2)``
+    (the ground speed the command asks of each foot, base frame): in stance (phase in
+    [pi, 2 pi)) the foot moves from +D/2 back to -D/2 at that speed, D = v / (2 f); in swing
+    it returns on a smooth path. Frequencies under 0.5 Hz stride as 0.5 Hz (no endless steps).
+    """
+    stride = foot_velocity_xy / (2.0 * np.maximum(frequency_hz, 0.5))[..., None]
+    s = np.where(phase < np.pi, phase, phase - np.pi) / np.pi  # progress through the half
+    share = np.where(phase < np.pi, 0.5 * (1.0 - np.cos(np.pi * s)) - 0.5, 0.5 - s)
+    return stride * share[..., None]
 
 
 def advance(phase: np.ndarray, frequency_hz: np.ndarray, dt_s: float) -> np.ndarray:

@@ -109,6 +109,12 @@ class QuadrupedConfig(PluginConfig):
         "leg's length (kp and kd times thigh + shank over their nominal sum), so that a longer "
         "leg's joints hold its larger gravity torques as stiffly.",
     )
+    kp_nm_rad: float | None = Field(
+        None, gt=0, description="Joint stiffness, N m/rad; unset: the robot's own figure."
+    )
+    kd_nms_rad: float | None = Field(
+        None, ge=0, description="Joint damping, N m s/rad; unset: the robot's own figure."
+    )
 
 
 class QuadrupedRobot(Robot):
@@ -126,7 +132,8 @@ class QuadrupedRobot(Robot):
         return default_pose(self.figures)
 
     def pd_gains(self, model) -> tuple[float, float] | tuple[np.ndarray, np.ndarray]:
-        kp, kd = self.figures.kp_nm_rad, self.figures.kd_nms_rad
+        kp = self.config.kp_nm_rad or self.figures.kp_nm_rad
+        kd = self.figures.kd_nms_rad if self.config.kd_nms_rad is None else self.config.kd_nms_rad
         if self.config.pd_gains == "fixed":
             return kp, kd  # the same for every design
         nominal = self.figures.thigh_length_m + self.figures.shank_length_m

@@ -101,15 +101,58 @@ def test_ik_follows_the_design_link_lengths():
     np.testing.assert_allclose(legs.inverse(legs.forward(q))[0], q[0], atol=1e-9)
 
 
-def make_env(num_envs=8, seed=0, designs=None, terrain="flat"):
+def make_env(num_envs=8, seed=0, designs=None, terrain="flat", **kwargs):
     return BatchEnv(
         factory(terrain=terrain),
         num_envs,
-        commands=CommandRanges(),
+        commands=kwargs.pop("commands", CommandRanges()),
         seed=seed,
         designs=designs,
         nthread=2,
+        **kwargs,
     )
+
+
+def test_the_striding_generator_moves_stance_feet_back_at_the_commanded_speed():
+    """With ``stride`` and zero actions, each stance foot target moves against the base at
+    the commanded velocity plus yaw rate x its lever arm; swing brings it back, no jumps."""
+    from legforge.config.environment import EnvironmentConfig
+
+    cmd = (0.6, -0.2, 0.5)
+    names = ("v_x_mps", "v_y_mps", "w_z_rad_s")
+    fixed = CommandRanges(**{k: (v, v) for k, v in zip(names, cmd, strict=True)})
+    env = make_env(1, commands=fixed.model_copy(update={"resample_s": 1e9}))
+    env.environment = EnvironmentConfig(preset="stride")
+    env.reset()
+    haa = env.geometry.haa_xy[0]  # (legs, 2), the hips in the base frame
+    np.testing.assert_allclose(np.abs(haa), np.tile(np.abs(haa[0]), (4, 1)))  # mirrored
+    lever = haa + env.stance[0, :, :2]
+    wanted = np.array(cmd[:2]) + cmd[2] * np.stack([-lever[:, 1], lever[:, 0]], axis=-1)
+    targets, swing = [], []
+    for _ in range(60):
+        env.step(torch.zeros(1, env.num_actions))
+        targets.append(env.foot_target.reshape(4, 3)[:, :2].copy())
+        swing.append(env.swing[0].copy())
+    targets, swing = np.array(targets), np.array(swing)
+    speed = -np.diff(targets, axis=0) / env.dt  # (steps - 1, legs, 2)
+    stance = ~swing[1:] & ~swing[:-1]
+    for leg in range(4):
+        moving = speed[stance[:, leg], leg]
+        np.testing.assert_allclose(moving, np.broadcast_to(wanted[leg], moving.shape), atol=1e-9)
+    assert np.abs(np.diff(targets, axis=0)).max() < 3 * np.abs(wanted).max() * env.dt
+    env.environment = EnvironmentConfig(preset="sharp")  # no stride: the feet stay put
+    env.step(torch.zeros(1, env.num_actions))
+    np.testing.assert_allclose(env.foot_target.reshape(4, 3)[:, :2], env.stance[0, :, :2])
+
+
+def test_robot_options_set_the_joint_gains():
+    from legforge.plugins.robots.robots import CustomQuadruped
+
+    f = factory()
+    model = f.model(f.nominal)
+    assert CustomQuadruped().pd_gains(model) == (80.0, 2.0)  # the robot's own figures
+    stiff = CustomQuadruped(CustomQuadruped.Config(kp_nm_rad=300.0, kd_nms_rad=6.0))
+    assert stiff.pd_gains(model) == (300.0, 6.0)
 
 
 def rollout(env, steps, seed):
