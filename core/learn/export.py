@@ -90,6 +90,11 @@ def export_onnx(policy: Policy, design: np.ndarray, out: Path, adapt: int = 0) -
                 "size": 3 * len(legs),
                 "m_per_unit": exp.environment.residual_scale_m,
                 "order": "x, y, z per leg, base axes, relative to the trotting foot path",
+                "foot_path": (
+                    "lifts in swing and strides at the command (legforge.sim.gait.stride_offset)"
+                    if exp.environment.stride
+                    else "lifts in swing only (legforge.sim.gait.foot_path)"
+                ),
             },
             "legs": [leg.name for leg in legs],
             "clip": 10.0,

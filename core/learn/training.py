@@ -47,6 +47,13 @@ def sample_designs(factory, rng: np.random.Generator, n: int) -> np.ndarray:
     return rng.uniform(low, high, (n, len(factory.dims)))
 
 
+def designs_at(factory, u: np.ndarray) -> np.ndarray:
+    """The designs at uniforms ``u (n, D)`` in [0, 1) of the design space's box."""
+    low = np.array([d.low for d in factory.dims])
+    high = np.array([d.high for d in factory.dims])
+    return low + u * (high - low)
+
+
 class TrainingRun:
     """One training: ``exp.training.type`` names the algorithm that runs its iterations."""
 

@@ -2,7 +2,10 @@
 
 With a curriculum a robot that walked far enough at its episode's end moves to a harder
 row, one that walked less than 40% of its commanded distance to an easier one, and one
-that masters the hardest row goes to a random row (as in legged_gym). Without one,
+that masters the hardest row goes to a random row (as in legged_gym). The commanded
+distance is how far a robot that tracked every command exactly would be from its spawn
+point (a "ghost" following the commands, yaw rate included: a perfect tracker of a turn
+walks an arc, not a straight line). Without one,
 each episode starts on a random row. Columns (terrain kinds) are always random.
 """
 
@@ -18,6 +21,25 @@ class TerrainRows:
         self.ground, self.curriculum = ground, curriculum
         self.level = np.zeros(num_envs, dtype=int)
         self.col = np.zeros(num_envs, dtype=int)
+        self.ghost = np.zeros((num_envs, 3))  # x, y, yaw of the exact command follower
+
+    def start(self, ids, xy: np.ndarray, yaw: np.ndarray) -> None:
+        """The ghosts of ``ids`` start at the robots' spawn points and headings."""
+        self.ghost[ids, :2], self.ghost[ids, 2] = xy, yaw
+
+    def follow(self, cmd: np.ndarray, dt_s: float) -> None:
+        """Every ghost moves one step at its command ``(n, 3)`` (base-frame v_x, v_y, w_z)."""
+        if not self.moves:
+            return
+        yaw = self.ghost[:, 2] + 0.5 * cmd[:, 2] * dt_s  # the step's mid heading
+        c, s = np.cos(yaw), np.sin(yaw)
+        self.ghost[:, 0] += (c * cmd[:, 0] - s * cmd[:, 1]) * dt_s
+        self.ghost[:, 1] += (s * cmd[:, 0] + c * cmd[:, 1]) * dt_s
+        self.ghost[:, 2] += cmd[:, 2] * dt_s
+
+    def commanded_m(self, ids, spawn_xy: np.ndarray) -> np.ndarray:
+        """How far the ghosts of ``ids`` are from their spawn points ``(len(ids), 2)``."""
+        return np.linalg.norm(self.ghost[ids, :2] - spawn_xy, axis=1)
 
     @property
     def moves(self) -> bool:

@@ -90,6 +90,9 @@ class BatchEnv(VecEnv):
         self.diverged_total = 0
         self.control_log: list | None = None  # each substep's torques, when set (benchmarks)
         self.signals: dict[str, np.ndarray] = {}
+        # given: each environment's next design at each of its episode ends, from uniforms
+        # (len(ids), D) (naive training: designs change one robot at a time)
+        self.redraw_designs = None
         self.set_designs(np.tile(factory.nominal, (n, 1)) if designs is None else designs)
 
     @property
@@ -138,37 +141,55 @@ class BatchEnv(VecEnv):
     def set_designs(self, designs: np.ndarray) -> None:
         """Give environment i the design ``designs[i]`` (``(num_envs, D)``) and reset all."""
         designs = np.asarray(designs, dtype=float).reshape(self.num_envs, -1)
-        unique, inverse = np.unique(designs, axis=0, return_inverse=True)
-        unique = [self.factory.check(d) for d in unique]
-        draws = self._draw(range(self.num_envs), 1)[:, 0]
-        friction = np.minimum((draws * len(self.frictions)).astype(int), len(self.frictions) - 1)
-        models, per_env = {}, []
-        for i in range(self.num_envs):
-            key = (int(inverse[i]), int(friction[i]))
-            if key not in models:
-                models[key] = self.factory.model(unique[key[0]], float(self.frictions[key[1]]))
-            per_env.append(models[key])
-        self.backend.set_models(per_env)
-        self.models = per_env
-        self.designs = designs
-        self.design_unit = np.stack([self.factory.to_unit(d) for d in designs])
-        self.foot_friction = self.frictions[friction]
-        self._read_models(per_env)
+        self.designs = np.zeros_like(designs)
+        self.design_unit = np.zeros_like(designs)
+        self.foot_friction = np.zeros(self.num_envs)
+        self.models = [None] * self.num_envs
+        self._redesign(np.arange(self.num_envs), designs)
         self.reset_idx(np.arange(self.num_envs), episode_end=False)
 
-    def _read_models(self, models):
-        """Per-environment constants, read from each compiled model (never patched)."""
+    def _redesign(self, ids: np.ndarray, designs: np.ndarray) -> None:
+        """Environments ``ids`` run ``designs (len(ids), D)``, each at a friction drawn from
+        its stream; their per-environment constants are read again (no reset)."""
+        unique, inverse = np.unique(designs, axis=0, return_inverse=True)
+        unique = [self.factory.check(d) for d in unique]
+        draws = self._draw(ids, 1)[:, 0]
+        friction = np.minimum((draws * len(self.frictions)).astype(int), len(self.frictions) - 1)
+        for k, i in enumerate(ids):
+            self.models[i] = self.factory.model(
+                unique[int(inverse[k])], float(self.frictions[friction[k]])
+            )
+        self.backend.set_models(self.models)
+        self.designs[ids] = designs
+        self.design_unit[ids] = np.stack([self.factory.to_unit(d) for d in designs])
+        self.foot_friction[ids] = self.frictions[friction]
+        self._read_models(ids)
+
+    def _read_models(self, ids: np.ndarray | None = None):
+        """Per-environment constants of ``ids`` (all by default), read from each compiled
+        model (never patched)."""
         n, legs = self.num_envs, self.robot.legs
-        self.geometry = gait.LegGeometry.from_models(models, legs)
-        self.limits = np.stack([self.robot.motor_limits(m) for m in models])  # (n, 3, joints)
-        kp, kd = zip(*(self.robot.pd_gains(m) for m in models), strict=True)
-        self.kp, self.kd = _per_env(kp, 3 * len(legs)), _per_env(kd, 3 * len(legs))
-        self.total_mass = np.array([m.body_mass.sum() for m in models])
+        if ids is None or len(ids) == n:
+            ids, models = np.arange(n), self.models
+            self.geometry = gait.LegGeometry.from_models(models, legs)
+            self.limits = np.stack([self.robot.motor_limits(m) for m in models])
+            self.total_mass = np.array([m.body_mass.sum() for m in models])
+            self.stance = np.zeros((n, len(legs), 3))
+            self.standing_height = np.zeros(n)
+        else:
+            models = [self.models[i] for i in ids]
+            self.geometry.assign(ids, gait.LegGeometry.from_models(models, legs))
+            self.limits[ids] = np.stack([self.robot.motor_limits(m) for m in models])
+            self.total_mass[ids] = [m.body_mass.sum() for m in models]
+        joints = 3 * len(legs)
+        kp, kd = zip(*(self.robot.pd_gains(m) for m in self.models), strict=True)
+        self.kp, self.kd = _per_env(kp, joints), _per_env(kd, joints)
         foot = mujoco.mj_name2id(models[0], mujoco.mjtObj.mjOBJ_GEOM, legs[0].foot_geom)
         self.foot_radius = float(models[0].geom_size[foot, 0])
-        pose = self.default_q.reshape(n, len(legs), 3)
-        self.stance = self.geometry.forward(pose)  # (n, legs, 3), relative to the HAA joints
-        self.standing_height = self.geometry.standing_height(pose, self.foot_radius)
+        pose = self.default_q[ids].reshape(len(ids), len(legs), 3)
+        geometry = self.geometry.subset(ids)
+        self.stance[ids] = geometry.forward(pose)  # (n, legs, 3), relative to the HAA joints
+        self.standing_height[ids] = geometry.standing_height(pose, self.foot_radius)
         self.clearance = gait.CLEARANCE_SHARE * (self.geometry.thigh + self.geometry.shank)
 
     # --- resets ----------------------------------------------------------------------
@@ -184,8 +205,10 @@ class BatchEnv(VecEnv):
         steps = self.episode_length_buf.numpy()
         if episode_end and self.rows.moves:
             walked = np.linalg.norm(self.qpos[ids, :2] - self.spawn_xy[ids], axis=1)
-            expected = np.linalg.norm(self.commands.cmd[ids, :2], axis=1) * (steps[ids] * self.dt)
+            expected = self.rows.commanded_m(ids, self.spawn_xy[ids])
             self.rows.promote(ids, u[:, 0], walked, expected)
+        if episode_end and self.redraw_designs is not None:
+            self._redesign(ids, self.redraw_designs(self._draw(ids, self.designs.shape[1])))
         xy, ground_z = self.rows.spawn(ids, u[:, 1:5])
         self.backend.reset(ids)
         yaw = np.pi * (2.0 * u[:, 5] - 1.0)
@@ -199,6 +222,7 @@ class BatchEnv(VecEnv):
         self.ctrl[ids] = 0.0
         self.backend.forward(ids)
         self.spawn_xy[ids] = xy
+        self.rows.start(ids, xy, yaw)
         self.episode_length_buf[ids] = 0
         self.commands.draw(ids, u[:, 7:11], steps)
         self.phase[ids] = (self.phase_offsets + 2 * np.pi * u[:, 6:7]) % (2 * np.pi)
@@ -283,6 +307,7 @@ class BatchEnv(VecEnv):
         self.targets[:, 1] = self.targets[:, 0]
         self.targets[:, 0] = self.foot_target
 
+        self.rows.follow(cmd, self.dt)  # the command this step was taken under
         due = self.commands.due(steps)
         if len(due):
             self.commands.draw(due, self._draw(due, 4), steps)
@@ -336,6 +361,7 @@ class BatchEnv(VecEnv):
             "rows": {
                 "level": torch.from_numpy(r.level.copy()),
                 "col": torch.from_numpy(r.col.copy()),
+                "ghost": torch.from_numpy(r.ghost.copy()),
             },
             "buffers": buffers,
             "diverged_total": self.diverged_total,
@@ -353,7 +379,7 @@ class BatchEnv(VecEnv):
         self.backend.set_models(models)
         self.models, self.designs, self.foot_friction = models, designs.copy(), frictions.copy()
         self.design_unit = np.stack([self.factory.to_unit(d) for d in designs])
-        self._read_models(models)
+        self._read_models()
         self.backend.state[:] = state["physics"].numpy()
         self.backend.sync_warnings()
         self.episode_length_buf[:] = state["episode_length"]
@@ -361,6 +387,8 @@ class BatchEnv(VecEnv):
             getattr(self.commands, key)[:] = value.numpy()
         self.rows.level[:] = state["rows"]["level"].numpy()
         self.rows.col[:] = state["rows"]["col"].numpy()
+        if "ghost" in state["rows"]:  # absent in checkpoints made before 2026-12-13
+            self.rows.ghost[:] = state["rows"]["ghost"].numpy()
         for key, value in state["buffers"].items():
             setattr(self, key, value.numpy().copy())
         self.diverged_total = int(state["diverged_total"])

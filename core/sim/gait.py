@@ -31,6 +31,19 @@ class LegGeometry:
         self.knee_sign = knee_sign  # (legs,)
         self.haa_xy = haa_xy  # (num_envs, legs, 2): each HAA joint in the base frame
 
+    _PER_ENV = ("hip_x", "hip_y", "thigh", "shank", "haa_xy")
+
+    def subset(self, ids) -> LegGeometry:
+        """The geometry of environments ``ids``."""
+        return LegGeometry(
+            *(getattr(self, k)[ids] for k in self._PER_ENV[:4]), self.knee_sign, self.haa_xy[ids]
+        )
+
+    def assign(self, ids, other: LegGeometry) -> None:
+        """Environments ``ids`` take ``other``'s dimensions (one row per id)."""
+        for key in self._PER_ENV:
+            getattr(self, key)[ids] = getattr(other, key)
+
     @classmethod
     def from_models(cls, models, legs) -> LegGeometry:
         """Read each model's compiled leg dimensions (the design's own link lengths) for the

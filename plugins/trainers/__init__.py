@@ -2,7 +2,9 @@
 
 - specialised: PPO on the nominal design;
 - naive: PPO with each environment's design drawn uniformly from the design space, drawn
-  anew every episode's worth of iterations (so episodes are not cut short);
+  anew at each of its episode ends (``redraw: episode_end``; so episodes are not cut short
+  and their ends stay spread) or for all robots together every episode's worth of
+  iterations (``redraw: together``, before 2026-12);
 - reptile: each outer update samples M designs; for each, from theta, K inner PPO updates
   (a fresh Adam, the scoring's adaptation) to theta_i; theta moves by beta times the mean
   of (theta_i - theta) (Nichol et al. 2018), so it moves towards weights that adapt well;
@@ -17,6 +19,8 @@ Registered through the ``legforge`` entry-point group like any third-party plugi
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 import torch
 from pydantic import Field
@@ -26,6 +30,7 @@ from legforge.api import PluginConfig, TrainingAlgorithm
 from legforge.learn.adaptation import adapt_together, prepare
 from legforge.learn.ppo import parameter_names
 from legforge.learn.rollout import Stats
+from legforge.learn.training import designs_at
 
 
 class Specialised(TrainingAlgorithm):
@@ -37,10 +42,20 @@ class Specialised(TrainingAlgorithm):
         return run.learner.iteration()
 
 
+class NaiveConfig(PluginConfig):
+    redraw: Literal["episode_end", "together"] = Field(
+        "episode_end",
+        description="When a robot's design is drawn anew: at each of its own episode ends "
+        "(episodes never cut short), or for all robots together every episode's worth of "
+        "iterations (every episode cut short then, all ending at once).",
+    )
+
+
 class Naive(TrainingAlgorithm):
     """PPO over the design space: each robot's design drawn uniformly, anew every episode."""
 
     name = "naive"
+    Config = NaiveConfig
 
     def start(self, run) -> None:
         self._draw(run)
@@ -53,9 +68,13 @@ class Naive(TrainingAlgorithm):
         run.learner.refresh_obs()
 
     def iteration(self, run) -> Stats:
-        per_episode = max(1, run.env.max_episode_length // run.exp.training.steps_per_env)
-        if run.iteration > 0 and run.iteration % per_episode == 0:
-            self._draw(run)
+        if self.config.redraw == "episode_end":
+            if run.env.redraw_designs is None:  # a new or a resumed run
+                run.env.redraw_designs = lambda u: designs_at(run.factory, u)
+        else:
+            per_episode = max(1, run.env.max_episode_length // run.exp.training.steps_per_env)
+            if run.iteration > 0 and run.iteration % per_episode == 0:
+                self._draw(run)
         return run.learner.iteration()
 
 

@@ -145,6 +145,30 @@ def test_the_striding_generator_moves_stance_feet_back_at_the_commanded_speed():
     np.testing.assert_allclose(env.foot_target.reshape(4, 3)[:, :2], env.stance[0, :, :2])
 
 
+def test_designs_redrawn_at_episode_ends_change_only_the_robots_that_ended():
+    """Naive training's redraw: the robots whose episodes end get new designs, with every
+    per-robot constant read from their new models; the others keep theirs, mid-episode."""
+    from legforge.learn.training import designs_at
+
+    env = make_env(8)
+    env.redraw_designs = lambda u: designs_at(env.factory, u)
+    before = env.designs.copy()
+    env.step(torch.zeros(8, env.num_actions))
+    env.episode_length_buf[:4] = env.max_episode_length - 1  # 0-3 time out at the next step
+    env.step(torch.zeros(8, env.num_actions))
+    assert (env.designs[:4] != before[:4]).all() and (env.designs[4:] == before[4:]).all()
+    assert (env.episode_length_buf[4:] == 2).all() and (env.episode_length_buf[:4] == 0).all()
+    fresh = make_env(8, designs=env.designs)  # the same designs built from scratch
+    for key in ("stance", "standing_height", "clearance", "limits", "total_mass"):
+        np.testing.assert_allclose(getattr(env, key), getattr(fresh, key), err_msg=key)
+    for key in ("thigh", "shank", "hip_x", "hip_y", "haa_xy"):
+        np.testing.assert_allclose(getattr(env.geometry, key), getattr(fresh.geometry, key))
+    np.testing.assert_allclose(env.design_unit, fresh.design_unit)
+    # the physics runs the new models: a redrawn robot's thigh is its design's length
+    thigh = [m.body_pos[m.body("LF_SHANK").id][2] for m in env.backend.batch.models]
+    np.testing.assert_allclose(thigh, [m.body_pos[m.body("LF_SHANK").id][2] for m in fresh.models])
+
+
 def test_robot_options_set_the_joint_gains():
     from legforge.plugins.robots.robots import CustomQuadruped
 
@@ -293,3 +317,25 @@ def test_height_lookup_matches_the_simulated_heightfield():
         assert corners.min() - 1e-6 <= 5.0 - dist <= corners.max() + 1e-6
         assert 5.0 - dist == pytest.approx(g.height_at(np.array([x, y])), abs=0.02)
     assert np.ptp(f.ground.heights) > 0.1
+
+
+def test_the_curriculum_measures_turns_against_the_arc_a_perfect_tracker_walks():
+    """A robot that tracks v = 0.5 m/s at w = 0.5 rad/s for 20 s walks an arc whose chord is
+    2 v / w |sin(w t / 2)| = 1.92 m, not v t = 10 m: it keeps its row."""
+    from legforge.sim.curriculum import TerrainRows
+
+    ground = factory(terrain="hills").ground
+    ground = TerrainField(ground.terrains, [0.2, 0.5, 0.8], seed=0)
+    rows = TerrainRows(ground, 2, curriculum=True)
+    rows.level[:] = 1
+    spawn = np.array([[1.0, 2.0], [1.0, 2.0]])
+    rows.start([0, 1], spawn, np.array([0.3, 0.3]))
+    cmd = np.array([[0.5, 0.0, 0.5], [0.5, 0.0, 0.5]])
+    for _ in range(1000):
+        rows.follow(cmd, 0.02)
+    chord = 2 * 0.5 / 0.5 * abs(np.sin(0.5 * 20 / 2))
+    np.testing.assert_allclose(rows.commanded_m([0, 1], spawn), [chord, chord], rtol=1e-4)
+    rows.promote(
+        np.array([0, 1]), np.zeros(2), np.array([chord, 0.1]), rows.commanded_m([0, 1], spawn)
+    )
+    assert rows.level.tolist() == [1, 0]  # the tracker stays, the one that stood is demoted
