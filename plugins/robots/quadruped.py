@@ -118,6 +118,7 @@ def build_quadruped(fig: QuadrupedFigures, name: str) -> mujoco.MjSpec:
     spec.modelname = name
     spec.nuser_actuator = ACTUATOR_USER
     spec.option.timestep = 0.005
+    spec.compiler.degree = False  # every angle here is in radians (MjSpec's default: degrees)
     spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_AUTO
     base = spec.worldbody.add_body(name="base", pos=[0, 0, 0.7])
     base.add_freejoint(name="root")

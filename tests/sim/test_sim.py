@@ -339,3 +339,14 @@ def test_the_curriculum_measures_turns_against_the_arc_a_perfect_tracker_walks()
         np.array([0, 1]), np.zeros(2), np.array([chord, 0.1]), rows.commanded_m([0, 1], spawn)
     )
     assert rows.level.tolist() == [1, 0]  # the tracker stays, the one that stood is demoted
+
+
+@pytest.mark.parametrize("robot", ["custom_quadruped", "anymal_b"])
+def test_joint_ranges_are_radians(robot):
+    """The abduction range is the robot's figure in radians (MjSpec reads degrees unless
+    told otherwise: before 2026-12-13 the HAA joints were held within +-0.7 degrees)."""
+    f = factory(robot)
+    m = f.model(f.nominal)
+    lo, hi = f.robot.figures.haa_range_rad
+    np.testing.assert_allclose(m.joint("LF_HAA").range, [lo, hi])
+    np.testing.assert_allclose(m.joint("RH_HAA").range, [-hi, -lo])
