@@ -11,7 +11,7 @@ terrain: {type: flat}
 objective: {type: C_v}
 compare:
   meta: custom_quadruped-2d-flat
-  naive: custom_quadruped-2d-naive
+  naive: custom_quadruped-2d-naive-paper
   specialised:
     - custom_quadruped-specialised-0.8-0.8
     - custom_quadruped-specialised-1.0-1.0

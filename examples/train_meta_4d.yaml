@@ -1,6 +1,6 @@
 # The shipped custom_quadruped-4d meta-policy: first-order MAML (M = 5) over the 4-D space
 # of thigh and shank scale [0.6, 1.4] and hip and knee gear ratio, on flat ground, started
-# from the naive 2-D policy custom_quadruped-2d-naive (its design inputs for the two lengths
+# from the naive 2-D policy custom_quadruped-2d-naive-paper (its design inputs for the two lengths
 # keep their weights, the two gear inputs start at zero). Hours on 2 cores:
 #   legforge train examples/train_meta_4d.yaml --out ~/legforge-runs/meta-4d
 #   legforge train examples/train_meta_4d.yaml --resume ~/legforge-runs/meta-4d
@@ -21,5 +21,5 @@ training:
   checkpoint_every: 5
   meta_batch: 5
   inner_steps: 1
-  init_policy: custom_quadruped-2d-naive
+  init_policy: custom_quadruped-2d-naive-paper
 seed: 0
