@@ -56,7 +56,12 @@ def train(
 
 @app.command()
 def evaluate(
-    policy: str = typer.Option(..., help="Checkpoint path, run folder or shipped policy name."),
+    policy: str = typer.Option(None, help="Checkpoint path, run folder or shipped policy name."),
+    generator: Path = typer.Option(
+        None,
+        help="Instead of a policy: zero actions (the trajectory generator alone) under this "
+        "experiment file's robot, design space and environment.",
+    ),
     robot: str = typer.Option(None, help="Robot (must be the policy's)."),
     sets: list[str] = typer.Option([], "--set", help="Design parameter NAME=VALUE (repeat)."),
     terrain: str = typer.Option(None, help="NAME[:PRESET], e.g. hills:mid (default: policy's)."),
@@ -70,7 +75,9 @@ def evaluate(
     from legforge.learn.evaluation import evaluate_command
 
     try:
-        result = evaluate_command(policy, robot, sets, terrain, adapt, episodes, seconds, seed)
+        result = evaluate_command(
+            policy, robot, sets, terrain, adapt, episodes, seconds, seed, generator=generator
+        )
     except UserError as exc:
         fail(exc)
     if as_json:

@@ -1,8 +1,12 @@
-"""``legforge evaluate``: a policy on one design, before and after adaptation."""
+"""``legforge evaluate``: a policy on one design, before and after adaptation, or the
+trajectory generator alone (zero actions) under an experiment file."""
 
 from __future__ import annotations
 
+import torch
+
 from legforge.api.errors import UserError
+from legforge.config.loader import load_experiment
 from legforge.config.overrides import override, parse_sets, with_terrain
 from legforge.learn.adaptation import Adapter, evaluate_policy
 from legforge.learn.policy import design_with, load_policy
@@ -11,13 +15,31 @@ from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
 
-def evaluate_command(policy_name, robot, sets, terrain, adapt, episodes, seconds, seed) -> dict:
-    policy = load_policy(policy_name)
-    exp = with_terrain(policy.experiment, terrain)
+def zero_actor(learner: Learner) -> None:
+    """Make the learner's actor put out zero actions whatever it observes (its last layer)."""
+    last = [m for m in learner.alg.actor.modules() if isinstance(m, torch.nn.Linear)][-1]
+    with torch.no_grad():
+        last.weight.zero_()
+        last.bias.zero_()
+
+
+def evaluate_command(
+    policy_name, robot, sets, terrain, adapt, episodes, seconds, seed, generator=None
+) -> dict:
+    if (policy_name is None) == (generator is None):
+        raise UserError("evaluate: give either --policy P or --generator FILE, not both.")
+    if generator is not None:
+        if adapt:
+            raise UserError("--adapt: the trajectory generator alone (--generator) has no policy.")
+        policy, exp = None, load_experiment(generator)
+    else:
+        policy = load_policy(policy_name)
+        exp = policy.experiment
+    exp = with_terrain(exp, terrain)
     if robot is not None and robot != exp.robot.type:
         raise UserError(
-            f"--robot {robot}: policy {policy.path} was trained for robot '{exp.robot.type}' "
-            f"(its design vector is part of the observation)."
+            f"--robot {robot}: {policy.path if policy else generator} is for robot "
+            f"'{exp.robot.type}' (a policy's design vector is part of its observation)."
         )
     if episodes < 1 or seconds <= 0:
         raise UserError("--episodes must be at least 1 and --seconds positive.")
@@ -34,10 +56,13 @@ def evaluate_command(policy_name, robot, sets, terrain, adapt, episodes, seconds
         environment=exp.environment,
     )
     learner = Learner(env, exp.training, steps=1, device=device)
-    learner.load(policy.weights, optimizer=False)
+    if policy is None:
+        zero_actor(learner)
+    else:
+        learner.load(policy.weights, optimizer=False)
     max_steps = env.max_episode_length
     result = {
-        "policy": policy.path,
+        "policy": policy.path if policy else f"zero actions under {generator}",
         "robot": exp.robot.type,
         "terrain": exp.terrain.type,
         "design": dict(zip([d.name for d in factory.dims], design.tolist(), strict=True)),

@@ -497,3 +497,25 @@ def test_reptile_with_one_design_and_a_full_step_lands_on_the_adapted_weights(ti
     assert not bad, bad
     assert any(not torch.equal(after["actor"][k], theta["actor"][k]) for k in weights)
     assert stats.samples == 2 * 24 * 12  # K = 2 inner rollouts of 24 envs x 12 steps
+
+
+def test_evaluate_the_generator_alone(tiny):
+    """``evaluate --generator FILE``: zero actions under the file's robot and environment; a
+    striding generator walks a forward command, one that only lifts the feet does not."""
+    forward = {"v_x_mps": [0.5, 0.5], "v_y_mps": [0, 0], "w_z_rad_s": [0, 0], "resample_s": 1e9}
+    stiff = {**TINY["robot"], "kp_nm_rad": 300.0, "kd_nms_rad": 6.0}
+    errors = {}
+    for stride in (False, True):
+        path, _ = tiny(
+            robot=stiff,
+            environment={"preset": "sharp", "stride": stride},
+            evaluation={"commands": forward},
+        )
+        r = run_cli("evaluate", "--generator", path, "--episodes", 4, "--seconds", 4, "--json")
+        assert r.returncode == 0, r.stderr
+        result = json.loads(r.stdout)
+        assert result["policy"].startswith("zero actions under") and "adapted" not in result
+        errors[stride] = result["steady_vel_error_mps"]
+    assert errors[False] > 0.45 and errors[True] < 0.35, errors  # 0.5 m/s commanded
+    r = run_cli("evaluate", "--generator", path, "--policy", "custom_quadruped-2d-flat")
+    assert r.returncode == 2 and "either --policy P or --generator FILE" in r.stderr
