@@ -38,8 +38,10 @@ def evaluate_command(
     exp = with_terrain(exp, terrain)
     if robot is not None and robot != exp.robot.type:
         raise UserError(
-            f"--robot {robot}: {policy.path if policy else generator} is for robot "
-            f"'{exp.robot.type}' (a policy's design vector is part of its observation)."
+            f"--robot {robot}: policy {policy.path} was trained for robot '{exp.robot.type}' "
+            f"(its design vector is part of the observation)."
+            if policy
+            else f"--robot {robot}: {generator} is for robot '{exp.robot.type}'."
         )
     if episodes < 1 or seconds <= 0:
         raise UserError("--episodes must be at least 1 and --seconds positive.")

@@ -183,7 +183,7 @@ class BatchEnv(VecEnv):
             self.total_mass[ids] = [m.body_mass.sum() for m in models]
         joints = 3 * len(legs)
         kp, kd = zip(*(self.robot.pd_gains(m) for m in self.models), strict=True)
-        self.kp, self.kd = _per_env(kp, joints), _per_env(kd, joints)
+        self.kp, self.kd = motors.per_env(kp, joints), motors.per_env(kd, joints)
         foot = mujoco.mj_name2id(models[0], mujoco.mjtObj.mjOBJ_GEOM, legs[0].foot_geom)
         self.foot_radius = float(models[0].geom_size[foot, 0])
         pose = self.default_q[ids].reshape(len(ids), len(legs), 3)
@@ -247,18 +247,12 @@ class BatchEnv(VecEnv):
         target = self.stance.copy()
         target[..., 2] += lift
         if self.environment.stride:
-            target[..., :2] += gait.stride_offset(self.phase, self.frequency, self._foot_velocity())
+            lever = self.geometry.haa_xy + self.stance[..., :2]  # each foot from the base centre
+            speed = gait.commanded_foot_velocity(self.commands.cmd, lever)
+            target[..., :2] += gait.stride_offset(self.phase, self.frequency, speed)
         target += self.environment.residual_scale_m * a[:, legs:].reshape(n, legs, 3)
         self.foot_target = target.reshape(n, -1)
         return self.geometry.inverse(target).reshape(n, -1)
-
-    def _foot_velocity(self) -> np.ndarray:
-        """The ground speed ``(n, legs, 2)`` the command asks of each stance foot relative to
-        the base: the commanded velocity plus yaw rate x the foot's lever arm (base frame)."""
-        cmd = self.commands.cmd
-        lever = self.geometry.haa_xy + self.stance[..., :2]
-        spin = cmd[:, None, 2:3] * np.stack([-lever[..., 1], lever[..., 0]], axis=-1)
-        return cmd[:, None, :2] + spin
 
     def step(self, actions: torch.Tensor):
         a = np.asarray(actions.detach().cpu().numpy(), dtype=float).clip(-10.0, 10.0)
@@ -400,10 +394,3 @@ class BatchEnv(VecEnv):
         s = robot_state(self) if state is None else state
         policy = torch.from_numpy(observations.observe(self, s))
         return TensorDict({"policy": policy}, batch_size=[self.num_envs], device=self.device)
-
-
-def _per_env(values, joints: int):
-    """One gain for all environments where every design has the same, else ``(n, joints)``."""
-    if all(np.array_equal(v, values[0]) for v in values):
-        return values[0]
-    return np.stack([np.broadcast_to(np.asarray(v, float), (joints,)) for v in values])

@@ -102,6 +102,14 @@ def foot_path(phase: np.ndarray, clearance_m: np.ndarray) -> tuple[np.ndarray, n
     return height, swing
 
 
+def commanded_foot_velocity(cmd: np.ndarray, lever_xy: np.ndarray) -> np.ndarray:
+    """The ground speed ``(n, legs, 2)`` the command ``(n, 3)`` asks of each stance foot
+    relative to the base: the commanded velocity plus yaw rate x the foot's lever arm
+    ``lever_xy (n, legs, 2)`` from the base centre (base frame)."""
+    spin = cmd[:, None, 2:3] * np.stack([-lever_xy[..., 1], lever_xy[..., 0]], axis=-1)
+    return cmd[:, None, :2] + spin
+
+
 def stride_offset(
     phase: np.ndarray, frequency_hz: np.ndarray, foot_velocity_xy: np.ndarray
 ) -> np.ndarray:

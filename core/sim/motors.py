@@ -42,3 +42,10 @@ def pd_substeps(backend, q_des, kp, kd, limits, substeps, q_slice, qd_slice, con
         failed |= backend.step()
     k = 1.0 / substeps
     return tau_sum * k, qd_sum * k, power_sum * k, failed
+
+
+def per_env(values, joints: int):
+    """One gain for all environments where every design has the same, else ``(n, joints)``."""
+    if all(np.array_equal(v, values[0]) for v in values):
+        return values[0]
+    return np.stack([np.broadcast_to(np.asarray(v, float), (joints,)) for v in values])
