@@ -182,8 +182,12 @@ class BatchEnv(VecEnv):
             self.limits[ids] = np.stack([self.robot.motor_limits(m) for m in models])
             self.total_mass[ids] = [m.body_mass.sum() for m in models]
         joints = 3 * len(legs)
-        kp, kd = zip(*(self.robot.pd_gains(m) for m in self.models), strict=True)
-        self.kp, self.kd = motors.per_env(kp, joints), motors.per_env(kd, joints)
+        kp, kd = zip(*(self.robot.pd_gains(m) for m in models), strict=True)
+        if len(ids) == n:
+            self.kp, self.kd = motors.per_env(kp, joints), motors.per_env(kd, joints)
+        else:  # only the redrawn robots' gains are read again
+            self.kp = motors.assign_gains(self.kp, ids, kp, n, joints)
+            self.kd = motors.assign_gains(self.kd, ids, kd, n, joints)
         foot = mujoco.mj_name2id(models[0], mujoco.mjtObj.mjOBJ_GEOM, legs[0].foot_geom)
         self.foot_radius = float(models[0].geom_size[foot, 0])
         pose = self.default_q[ids].reshape(len(ids), len(legs), 3)

@@ -49,3 +49,13 @@ def per_env(values, joints: int):
     if all(np.array_equal(v, values[0]) for v in values):
         return values[0]
     return np.stack([np.broadcast_to(np.asarray(v, float), (joints,)) for v in values])
+
+
+def assign_gains(current, ids, values, num_envs: int, joints: int):
+    """``current`` gains (shared, or ``(num_envs, joints)``) with environments ``ids`` given
+    ``values`` (one per id); stays shared while every new value equals it."""
+    if np.ndim(current) < 2 and all(np.array_equal(v, current) for v in values):
+        return current
+    full = np.array(np.broadcast_to(np.asarray(current, float), (num_envs, joints)))
+    full[ids] = [np.broadcast_to(np.asarray(v, float), (joints,)) for v in values]
+    return full
