@@ -112,25 +112,45 @@ def evaluate(
 def compare(
     file: Path = typer.Argument(..., help="Experiment file with a compare: section."),
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
+    grid: int = typer.Option(None, help="Grid points per design parameter (compare.grid)."),
+    episodes: int = typer.Option(None, help="Episodes per score (compare.episodes)."),
+    seeds: int = typer.Option(None, help="Seeds, for intervals per design (compare.seeds)."),
+    terrain: str = typer.Option(None, help="NAME[:PRESET], e.g. hills:mid (default: file's)."),
+    as_json: bool = typer.Option(False, "--json", help="Print compare.json instead of tables."),
 ):
     """Meta vs naive (before and after adaptation) on a grid; meta vs specialised."""
+    from legforge.config.overrides import override, with_terrain
     from legforge.design.compare import run_compare
     from legforge.runs.folder import RunFolder
 
     exp = experiment_file(file)
+    options = {"grid": grid, "episodes": episodes, "seeds": seeds}
+    given = {k: v for k, v in options.items() if v is not None}
+    try:
+        if given:
+            where = " ".join(f"--{k} {v}" for k, v in given.items())
+            exp = override(exp, {"compare": given}, where)
+        exp = with_terrain(exp, terrain)
+    except UserError as exc:
+        fail(exc)
     out = RunFolder.named(exp.output, file, "compare", out).path
 
     def design(values) -> str:
         return "(" + ", ".join(f"{v:.2f}" for v in values) + ")"
 
     def score(r) -> str:
-        return f"{r['mean_reward']:.3f} ({r['fall_rate']:.0%} falls)"
+        h = r.get("ci95", {}).get("mean_reward")
+        pm = f" +- {h:.3f}" if h is not None else ""
+        return f"{r['mean_reward']:.3f}{pm} ({r['fall_rate']:.0%} falls)"
 
-    def show(i, n, row):
+    def show(i, n, seed, row):
+        if as_json:
+            return
+        last = {k: v[-1] for k, v in row.items() if k != "design"}
         console.print(
-            f"[{i}/{n}] design {design(row['design'])}: naive {score(row['naive'])} -> "
-            f"{score(row['naive_adapted'])}, meta {score(row['meta'])} -> "
-            f"{score(row['meta_adapted'])}",
+            f"[{i}/{n}] seed {seed} design {design(row['design'])}: naive "
+            f"{score(last['naive'])} -> {score(last['naive_adapted'])}, meta "
+            f"{score(last['meta'])} -> {score(last['meta_adapted'])}",
             highlight=False,
         )
 
@@ -138,14 +158,28 @@ def compare(
         result = run_compare(exp, out, progress=show)
     except UserError as exc:
         fail(exc)
+    if as_json:
+        print(json.dumps(result, indent=2))
+        return
     keys = ("naive", "naive_adapted", "meta", "meta_adapted")
     table = Table(
         "design",
         *(k.replace("_", " ") for k in keys),
-        title="mean reward per step (share of episodes that fell)",
+        "adaptation gain naive / meta",
+        "better",
+        title=f"mean reward per step (share of episodes that fell), {len(result['seeds'])} "
+        "seed(s), +- the 95% interval",
     )
     for row in result["grid"]:
-        table.add_row(design(row["design"]), *(score(row[k]) for k in keys))
+        gain = " / ".join(
+            f"{row['adaptation_gain'][k]['mean_reward']:+.3f}" for k in ("naive", "meta")
+        )
+        table.add_row(
+            design(row["design"]),
+            *(score(row[k]) for k in keys),
+            gain,
+            row["better_after_adaptation"],
+        )
     console.print(table)
     for s in result["specialised"]:
         console.print(
@@ -154,8 +188,9 @@ def compare(
             highlight=False,
         )
     console.print(
-        f"meta beats naive after adaptation at "
-        f"{result['meta_beats_naive_after_adaptation']} designs; results in {out}"
+        f"after adaptation meta is better at {result['meta_beats_naive_after_adaptation']} "
+        f"designs, naive at {result['naive_beats_meta_after_adaptation']} (beyond the interval); "
+        f"results in {out}"
     )
 
 

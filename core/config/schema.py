@@ -62,10 +62,11 @@ class TrainingConfig(Section):
         description="Start a training's first episodes at random points of their time limit, "
         "so that the environments do not all reset together.",
     )
-    precision: Literal["fp32", "bf16"] = Field(
+    precision: Literal["fp32", "bf16", "auto"] = Field(
         "fp32",
-        description="PPO update arithmetic: fp32, or bf16 autocast (rsl-rl's mixed precision; "
-        "fp32 master weights), faster on CPUs with AMX or AVX-512 bf16.",
+        description="PPO update arithmetic (training and adaptation): fp32, bf16 autocast "
+        "(rsl-rl's mixed precision; fp32 master weights), or auto: bf16 where the device "
+        "computes it in hardware (CPUs with AMX or AVX-512 bf16, CUDA GPUs with bf16).",
     )
     commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
     checkpoint_every: int = Field(50, ge=1, description="Iterations between checkpoints.")
@@ -88,6 +89,12 @@ class AdaptationConfig(Section):
         300, ge=1, description="Parallel simulations N (a candidate is scored on the same ones)."
     )
     learning_rate: float = Field(5e-4, gt=0, description="Adam step size.")
+    parameters: Literal["all", "head", "bias"] = Field(
+        "all",
+        description="What adaptation (and meta-training's inner loop) updates in the actor: "
+        "all its tensors; head, the output layer and action std; bias, the first layer's "
+        "bias (a learned context) and action std. The critic always adapts.",
+    )
 
 
 class EvaluationConfig(Section):
@@ -117,6 +124,12 @@ class CompareConfig(Section):
     grid: int = Field(5, ge=2, description="Grid points per design parameter (2-D spaces).")
     episodes: int = Field(50, ge=1, description="Episodes per evaluation (one per simulation).")
     seconds: float = Field(20.0, gt=0, description="Episode length, s.")
+    seeds: int = Field(
+        1,
+        ge=1,
+        description="Seeds (each its own commands, terrain and resets, shared by every "
+        "policy); two or more give 95% intervals per design.",
+    )
 
 
 class OutputConfig(Section):

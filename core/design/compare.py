@@ -1,9 +1,11 @@
 """``legforge compare``: the paper's comparison of meta, naive and specialised policies.
 
 On a grid over the 2-D design space: naive and meta policies, each before and after
-the same adaptation, scored with the same seeds; at each specialised policy's design,
-the adapted meta-policy against the specialised one. A table, ``compare.json`` and
-``compare.png`` in the run folder.
+the same adaptation, scored on the same seeds (each seed its own commands, terrain and
+resets); per design each figure's mean over seeds with a 95% interval, the adaptation's
+gain, and which policy is better after adaptation beyond the interval of their paired
+difference. At each specialised policy's design, the adapted meta-policy against the
+specialised one. A table, ``compare.json`` and ``compare.png`` in the run folder.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from scipy import stats
 
 from legforge.api.errors import UserError
 from legforge.config.schema import Experiment
@@ -51,7 +54,51 @@ def _scorer(exp: Experiment, cfg, seed, observed: dict):
     return factory, score, adapter
 
 
+METRICS = (
+    "mean_reward",
+    "vel_error_mps",
+    "steady_vel_error_mps",
+    "yaw_rate_error_rad_s",
+    "fall_rate",
+)
+
+
+def half_width(values) -> float | None:
+    """Half-width of the 95% Student-t interval of the mean of ``values`` (None for one)."""
+    values = np.asarray(values, float)
+    if len(values) < 2:
+        return None
+    return float(stats.t.ppf(0.975, len(values) - 1) * values.std(ddof=1) / np.sqrt(len(values)))
+
+
+def summarise(scores: list[dict]) -> dict:
+    """Each metric's mean over seeds, its interval (``ci95``) and the seeds' own scores."""
+    out: dict = {"ci95": {}}
+    for key in METRICS:
+        values = [s[key] for s in scores if s[key] is not None]
+        out[key] = float(np.mean(values)) if values else None
+        out["ci95"][key] = half_width(values)
+    out["per_seed"] = scores
+    return out
+
+
+def paired(after: list[dict], before: list[dict], key: str = "mean_reward") -> dict:
+    """``after - before`` per seed (the same seeds score both): mean and interval."""
+    d = [a[key] - b[key] for a, b in zip(after, before, strict=True)]
+    return {key: float(np.mean(d)), "ci95": half_width(d)}
+
+
+def verdict(diff: dict, key: str = "mean_reward") -> str:
+    """``meta``, ``naive`` or ``tie``: which is better beyond the interval of ``diff``
+    (meta minus naive); with one seed there is no interval and any difference decides."""
+    h = diff["ci95"] or 0.0
+    return "meta" if diff[key] > h else "naive" if diff[key] < -h else "tie"
+
+
 def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
+    """Meta and naive over the grid, each before and after the same adaptation, on
+    ``compare.seeds`` seeds (each its own commands, terrain and resets, shared by every
+    policy and design), and the adapted meta-policy against each specialised one."""
     cfg = exp.compare
     if not cfg.meta or not cfg.naive:
         raise UserError("compare: give compare.meta and compare.naive (policy names or paths).")
@@ -74,46 +121,78 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
             f"compare: {meta.path} and {naive.path} were trained over different design ranges "
             f"({ranges[0]} and {ranges[1]}); compare policies of one design space."
         )
-    factory, score, adapter = _scorer(exp, cfg, exp.seed, ranges[0])
+    seeds = [exp.seed + s for s in range(cfg.seeds)]
+    scorers = [_scorer(exp, cfg, seed, ranges[0]) for seed in seeds]
+    factory = scorers[0][0]
     if len(factory.dims) != 2:
         raise UserError("compare: the grid comparison needs a 2-D design space.")
+    specialised = [load_policy(name) for name in cfg.specialised]
     axes = [np.linspace(d.low, d.high, cfg.grid) for d in factory.dims]
-    grid = []
     designs = [np.array(p) for p in itertools.product(*axes)]
-    for i, design in enumerate(designs):
-        row = {"design": design.tolist()}
-        for label, pol in (("naive", naive), ("meta", meta)):
-            row[label] = score(pol.weights, design)
-            adapted, _ = adapter.adapt(pol.weights, design)
-            row[f"{label}_adapted"] = score(adapted, design)
-        grid.append(row)
-        if progress:
-            progress(i + 1, len(designs), row)
-    specialised = []
-    for name in cfg.specialised:
-        pol = load_policy(name)
-        design = np.array([d["nominal"] for d in pol.payload["design_space"]])
-        adapted, _ = adapter.adapt(meta.weights, design)
-        spec_score, meta_score = score(pol.weights, design), score(adapted, design)
-        specialised.append(
+    labels = ("naive", "naive_adapted", "meta", "meta_adapted")
+    scores = [{k: [] for k in labels} for _ in designs]
+    spec_scores = [{"specialised": [], "meta_adapted": []} for _ in specialised]
+    done, total = 0, len(seeds) * (len(designs) + len(specialised))
+    for seed, (_, score, adapter) in zip(seeds, scorers, strict=True):
+        for design, per in zip(designs, scores, strict=True):
+            for label, pol in (("naive", naive), ("meta", meta)):
+                per[label].append(score(pol.weights, design))
+                adapted, _ = adapter.adapt(pol.weights, design)
+                per[f"{label}_adapted"].append(score(adapted, design))
+            done += 1
+            if progress:
+                progress(done, total, seed, {"design": design.tolist(), **per})
+        for pol, per in zip(specialised, spec_scores, strict=True):
+            design = np.array([d["nominal"] for d in pol.payload["design_space"]])
+            adapted, _ = adapter.adapt(meta.weights, design)
+            per["specialised"].append(score(pol.weights, design))
+            per["meta_adapted"].append(score(adapted, design))
+            done += 1
+    grid = []
+    for design, per in zip(designs, scores, strict=True):
+        diff = paired(per["meta_adapted"], per["naive_adapted"])
+        grid.append(
+            {
+                "design": design.tolist(),
+                **{k: summarise(per[k]) for k in labels},
+                "adaptation_gain": {
+                    k: paired(per[f"{k}_adapted"], per[k]) for k in ("naive", "meta")
+                },
+                "meta_minus_naive_adapted": diff,
+                "better_after_adaptation": verdict(diff),
+            }
+        )
+    spec_rows = []
+    for pol, per in zip(specialised, spec_scores, strict=True):
+        spec, ours = summarise(per["specialised"]), summarise(per["meta_adapted"])
+        spec_rows.append(
             {
                 "policy": pol.path,
-                "design": design.tolist(),
-                "specialised": spec_score,
-                "meta_adapted": meta_score,
-                "reward_share": meta_score["mean_reward"] / spec_score["mean_reward"]
-                if spec_score["mean_reward"] > 0
+                "design": [d["nominal"] for d in pol.payload["design_space"]],
+                "specialised": spec,
+                "meta_adapted": ours,
+                "reward_share": ours["mean_reward"] / spec["mean_reward"]
+                if spec["mean_reward"] > 0
                 else None,
             }
         )
-    wins = sum(r["meta_adapted"]["mean_reward"] > r["naive_adapted"]["mean_reward"] for r in grid)
+    count = {
+        who: sum(r["better_after_adaptation"] == who for r in grid) for who in ("meta", "naive")
+    }
     result = {
         "names": [d.name for d in factory.dims],
+        "seeds": seeds,
+        "interval": "95% Student-t interval over seeds of the paired difference (the same "
+        "seeds score every policy); none with one seed",
         "grid": grid,
-        "specialised": specialised,
-        "meta_beats_naive_after_adaptation": f"{wins}/{len(grid)}",
+        "specialised": spec_rows,
+        "meta_beats_naive_after_adaptation": f"{count['meta']}/{len(grid)}",
+        "naive_beats_meta_after_adaptation": f"{count['naive']}/{len(grid)}",
         "meta": meta.path,
         "naive": naive.path,
+        "terrain": exp.terrain.model_dump(mode="json"),
+        "episodes": cfg.episodes,
+        "seconds": cfg.seconds,
         "adaptation": exp.adaptation.model_dump(),
     }
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -12,6 +12,7 @@ seeds.
 from __future__ import annotations
 
 import numpy as np
+import torch
 
 from legforge.learn.ppo import Learner
 from legforge.learn.rollout import Cohort, Stats, Timing, Transition, rollout
@@ -48,16 +49,44 @@ def make_learners(
             adaptation.learning_rate,
             device,
         )
-        prepare(learner, weights, adaptation.learning_rate)
+        prepare(learner, weights, adaptation.learning_rate, adaptation.parameters)
         learners.append(learner)
     return learners
 
 
-def prepare(learner: Learner, weights: dict, learning_rate: float) -> None:
-    """Reset a learner to ``weights`` with a fresh Adam (our choice, in training as here)."""
+def prepare(learner: Learner, weights: dict, learning_rate: float, parameters: str = "all") -> None:
+    """Reset a learner to ``weights`` with a fresh Adam (our choice, in training as here),
+    adapting the actor's ``parameters`` (``adapted_parameters``)."""
     learner.load(weights, optimizer=False)
     learner.reset_optimizer()
     learner.set_learning_rate(learning_rate)
+    select_adapted(learner, parameters)
+
+
+def adapted_parameters(learner: Learner, parameters: str) -> set[str]:
+    """The actor tensors an adaptation updates: ``all``; ``head``, the output layer and
+    the action std; ``bias``, the first layer's bias (a context vector the observation's
+    features are shifted by, as in CAVIA) and the action std. The critic always adapts."""
+    actor = learner.alg.actor
+    names = {n for n, _ in actor.named_parameters()}
+    if parameters == "all":
+        return names
+    linear = [n for n, m in actor.mlp.named_children() if isinstance(m, torch.nn.Linear)]
+    keep = {f"mlp.{linear[-1]}.weight", f"mlp.{linear[-1]}.bias"}
+    if parameters == "bias":
+        keep = {f"mlp.{linear[0]}.bias"}
+    return keep | {n for n in names if n.startswith("distribution.")}
+
+
+def select_adapted(learner: Learner, parameters: str) -> None:
+    """Only ``adapted_parameters`` take gradients; with a subset the actor's observation
+    normaliser stays as it is too (the features the fixed layers were trained on)."""
+    adapted = adapted_parameters(learner, parameters)
+    for name, tensor in learner.alg.actor.named_parameters():
+        tensor.requires_grad_(name in adapted)
+    normaliser = getattr(learner.alg.actor, "obs_normalizer", None)
+    if isinstance(normaliser, torch.nn.Module):
+        normaliser.train(parameters == "all")
 
 
 def adapt_together(
@@ -112,7 +141,7 @@ class Adapter:
         updates = self.adaptation.updates if updates is None else updates
         self.env.reseed(self.seed)
         self.env.set_designs(np.tile(np.asarray(design, float), (self.env.num_envs, 1)))
-        prepare(self.learner, weights, self.adaptation.learning_rate)
+        prepare(self.learner, weights, self.adaptation.learning_rate, self.adaptation.parameters)
         stats = adapt_together(self.env, [self.learner], updates, self.seed)[0]
         self.learner.refresh_obs()
         return self.learner.state(), stats

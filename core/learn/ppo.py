@@ -25,7 +25,24 @@ def resolve_device(name: str) -> str:
     return name
 
 
-def ppo_config(training, steps: int, learning_rate: float | None = None) -> dict:
+def bf16_is_fast(device: str) -> bool:
+    """Whether bf16 arithmetic has hardware support on ``device``: a CUDA GPU with bf16, or
+    a CPU with AMX tiles or AVX-512 bf16 (elsewhere bf16 is emulated and slower)."""
+    if torch.device(device).type == "cuda":
+        return torch.cuda.is_bf16_supported()
+    return torch.cpu._is_amx_tile_supported() or torch.cpu._is_avx512_bf16_supported()
+
+
+def resolve_precision(precision: str, device: str) -> str:
+    """``auto``: bf16 where ``device`` computes it in hardware, else fp32."""
+    if precision == "auto":
+        return "bf16" if bf16_is_fast(device) else "fp32"
+    return precision
+
+
+def ppo_config(
+    training, steps: int, learning_rate: float | None = None, device: str = "cpu"
+) -> dict:
     """The rsl-rl runner-style config (a fresh dict each call: rsl-rl mutates what it gets)."""
     hidden = list(training.hidden_dims)
     return {
@@ -43,7 +60,7 @@ def ppo_config(training, steps: int, learning_rate: float | None = None) -> dict
             "use_clipped_value_loss": training.clip_value_loss,
             "schedule": training.schedule,  # fixed: the paper's Adam step
             "desired_kl": training.desired_kl,
-            "use_mixed_precision": training.precision == "bf16",
+            "use_mixed_precision": resolve_precision(training.precision, device) == "bf16",
         },
         "actor": {
             "class_name": "MLPModel",
@@ -74,7 +91,7 @@ class Learner:
         self, env, training, steps: int, learning_rate: float | None = None, device: str = "cpu"
     ):
         self.env, self.steps, self.device = env, steps, device
-        cfg = ppo_config(training, steps, learning_rate)
+        cfg = ppo_config(training, steps, learning_rate, device)
         with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the models
             self.alg = PPO.construct_algorithm(env.get_observations(), env, cfg, device)
         self.alg.train_mode()

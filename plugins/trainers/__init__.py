@@ -27,7 +27,7 @@ from pydantic import Field
 
 from legforge import hookimpl
 from legforge.api import PluginConfig, TrainingAlgorithm
-from legforge.learn.adaptation import adapt_together, prepare
+from legforge.learn.adaptation import adapt_together, prepare, select_adapted
 from legforge.learn.ppo import parameter_names
 from legforge.learn.rollout import Stats
 from legforge.learn.training import designs_at
@@ -102,7 +102,7 @@ def meta_update(run, meta: MetaConfig, task_step) -> Stats:
     total = Stats()
     for design in run.sample_designs(meta.meta_batch):
         env.set_designs(np.tile(design, (run.exp.training.num_envs, 1)))
-        prepare(learner, theta, meta.inner_learning_rate)
+        prepare(learner, theta, meta.inner_learning_rate, run.exp.adaptation.parameters)
         seed = int(run.rng.integers(2**31))
         for s in adapt_together(env, [learner], meta.inner_steps, seed)[0]:
             total.add(s)
@@ -115,6 +115,7 @@ def meta_update(run, meta: MetaConfig, task_step) -> Stats:
     for part in ("actor", "critic"):
         for k in names[part]:
             new[part][k] = theta[part][k] + meta.outer_step * deltas[part][k]
+    select_adapted(learner, "all")
     learner.load(new, optimizer=False)
     return total
 
@@ -130,6 +131,7 @@ class FOMAML(TrainingAlgorithm):
         learner = run.learner
 
         def post_adaptation_step(theta, adapted, total):
+            select_adapted(learner, "all")  # the outer gradient reaches every tensor
             learner.set_learning_rate(run.exp.training.learning_rate)
             total.add(learner.iteration())  # a fresh rollout with theta_i', one PPO step
             return adapted, learner.state()

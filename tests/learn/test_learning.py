@@ -231,18 +231,49 @@ def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
             "meta": str(runs["meta"]),
             "naive": str(runs["naive"]),
             "specialised": [str(runs["specialised"])],
-            "grid": 2,
+            "grid": 3,
             "episodes": 3,
             "seconds": 0.3,
         },
     )
     out = tmp_path / "cmp"
-    r = run_cli("compare", path, "--out", out)
+    r = run_cli("compare", path, "--out", out, "--grid", "2", "--seeds", "2", "--json")
     assert r.returncode == 0, r.stderr
     result = json.loads((out / "compare.json").read_text())
+    assert json.loads(r.stdout) == result
     assert len(result["grid"]) == 4 and len(result["specialised"]) == 1
+    assert result["seeds"] == [3, 4]  # the file's seed and the next
+    wins = {"meta": 0, "naive": 0}
     for row in result["grid"]:
-        assert {"naive", "naive_adapted", "meta", "meta_adapted"} <= set(row)
+        for key in ("naive", "naive_adapted", "meta", "meta_adapted"):
+            per_seed = [s["mean_reward"] for s in row[key]["per_seed"]]
+            assert len(per_seed) == 2 and row[key]["mean_reward"] == pytest.approx(
+                np.mean(per_seed)
+            )
+            assert row[key]["ci95"]["mean_reward"] >= 0
+        diff = row["meta_minus_naive_adapted"]
+        d = [
+            m["mean_reward"] - n["mean_reward"]
+            for m, n in zip(
+                row["meta_adapted"]["per_seed"], row["naive_adapted"]["per_seed"], strict=True
+            )
+        ]
+        assert diff["mean_reward"] == pytest.approx(np.mean(d))
+        # two seeds: t(0.975, 1) = 12.706 times the standard error
+        assert diff["ci95"] == pytest.approx(12.706 * np.std(d, ddof=1) / np.sqrt(2), rel=1e-3)
+        gain = row["adaptation_gain"]["meta"]["mean_reward"]
+        assert gain == pytest.approx(
+            row["meta_adapted"]["mean_reward"] - row["meta"]["mean_reward"]
+        )
+        beyond = abs(diff["mean_reward"]) > diff["ci95"]
+        assert row["better_after_adaptation"] == (
+            ("meta" if diff["mean_reward"] > 0 else "naive") if beyond else "tie"
+        )
+        wins[row["better_after_adaptation"]] = wins.get(row["better_after_adaptation"], 0) + 1
+    assert result["meta_beats_naive_after_adaptation"] == f"{wins['meta']}/4"
+    assert result["naive_beats_meta_after_adaptation"] == f"{wins['naive']}/4"
+    r = run_cli("compare", path, "--out", tmp_path / "bad", "--seeds", "0")
+    assert r.returncode == 2 and "--seeds 0" in r.stderr and "compare.seeds" in r.stderr
     assert (out / "compare.png").stat().st_size > 1000
     gif = tmp_path / "clip.gif"
     r = run_cli(
@@ -449,6 +480,19 @@ def test_recipe_settings_reach_rsl_rl_and_the_environment(tiny, tmp_path):
     assert robot.pd_gains(run.env.models[0]) == (80.0, 2.0)  # fixed: the default
 
 
+def test_precision_auto_is_bf16_where_the_hardware_has_it(tiny, tmp_path):
+    from legforge.learn.ppo import bf16_is_fast, ppo_config, resolve_precision
+
+    _, exp = tiny(training={"type": "naive", "precision": "auto"})
+    fast = bf16_is_fast("cpu")
+    assert resolve_precision("auto", "cpu") == ("bf16" if fast else "fp32")
+    assert resolve_precision("fp32", "cpu") == "fp32" and resolve_precision("bf16", "cpu") == "bf16"
+    assert ppo_config(exp.training, 8)["algorithm"]["use_mixed_precision"] is fast
+    _, default = tiny(training={"type": "naive"})
+    assert default.training.precision == "fp32"  # until two seeds per precision agree
+    assert ppo_config(default.training, 8)["algorithm"]["use_mixed_precision"] is False
+
+
 def test_a_policy_is_scored_under_the_environment_and_gains_it_was_trained_with(tiny, tmp_path):
     from legforge.design.optimization import _setup
 
@@ -469,6 +513,38 @@ def test_random_episode_starts_spread_the_first_time_outs(tiny, tmp_path):
     assert len(np.unique(starts)) > 12 and starts.max() < 1000  # 24 envs, 20 s at 50 Hz
     _, plain = tiny(training={"type": "specialised"})
     assert not TrainingRun(plain, tmp_path / "plain").env.episode_length_buf.any()
+
+
+@pytest.mark.parametrize(
+    ("parameters", "adapted"),
+    [("head", {"mlp.4.weight", "mlp.4.bias"}), ("bias", {"mlp.0.bias"})],
+)
+def test_adapting_a_subset_leaves_the_rest_of_the_actor_as_it_was(
+    parameters, adapted, tiny, tmp_path
+):
+    """``adaptation.parameters``: only those actor tensors (and the std) move, the actor's
+    normaliser stays, the critic adapts; a meta update still moves every actor tensor."""
+    _, exp = tiny(
+        training={"type": "reptile", "meta_batch": 1, "inner_steps": 2, "hidden_dims": [16, 16]},
+        adaptation={"updates": 2, "steps_per_env": 12, "num_envs": 24, "parameters": parameters},
+    )
+    run = TrainingRun(exp, tmp_path / parameters)
+    theta = run.learner.state()
+    adapter = Adapter(run.factory, exp.training, exp.adaptation, exp.evaluation.commands, seed=0)
+    weights, _ = adapter.adapt(theta, np.array([0.7, 1.3]))
+    moved = {k for k in theta["actor"] if not torch.equal(theta["actor"][k], weights["actor"][k])}
+    assert moved == adapted | {"distribution.std_param"}
+    assert any(not torch.equal(theta["critic"][k], weights["critic"][k]) for k in theta["critic"])
+    run.step()  # the inner loop adapts the subset, theta moves towards it
+    after = run.learner.state()["actor"]
+    assert {k for k in theta["actor"] if not torch.equal(theta["actor"][k], after[k])} == moved
+    fomaml = TrainingRun(with_algorithm(exp, "fomaml"), tmp_path / f"{parameters}-fomaml")
+    start = fomaml.learner.state()["actor"]
+    fomaml.step()  # its outer step is the post-adaptation step of every tensor
+    end = fomaml.learner.state()["actor"]
+    assert {"mlp.0.weight", "mlp.2.weight"} <= {
+        k for k in start if not torch.equal(start[k], end[k])
+    }
 
 
 def test_reptile_with_one_design_and_a_full_step_lands_on_the_adapted_weights(tiny, tmp_path):
