@@ -1,20 +1,24 @@
-# Meta-policy against the naive policy over a 5 x 5 grid of the 2-D length space, each
-# before and after the same 5 adaptation updates, and the adapted meta-policy against three
-# specialised policies at their designs; flat ground, 50 episodes of 20 s per score:
+# Meta against naive at equal samples (issue 16): the Reptile meta-policy
+# custom_quadruped-2d and the naive policy custom_quadruped-2d-naive (both 43.5M samples,
+# the same recipe, both went on from the naive run's update 350) over a 5 x 5 grid of the
+# 2-D length space, each before and after the same 5 adaptation updates, on 2 seeds of
+# 32 episodes of 20 s (95% intervals per design); flat ground (--terrain hills:mid etc.
+# for the others). About 35 minutes on 2 cores:
 #   legforge compare examples/compare_2d.yaml
 robot:
   type: custom_quadruped
+  kp_nm_rad: 300
+  kd_nms_rad: 6
   design:
     - type: thigh_length_scale
     - type: shank_length_scale
 terrain: {type: flat}
 objective: {type: C_v}
+environment: {preset: stride}
 compare:
-  meta: custom_quadruped-2d-flat
-  naive: custom_quadruped-2d-naive-paper
-  specialised:
-    - custom_quadruped-specialised-0.8-0.8
-    - custom_quadruped-specialised-1.0-1.0
-    - custom_quadruped-specialised-1.2-1.2
+  meta: custom_quadruped-2d
+  naive: custom_quadruped-2d-naive
   grid: 5
+  episodes: 32
+  seeds: 2
 seed: 0

@@ -1,4 +1,5 @@
-# The shipped custom_quadruped-2d meta-policy: first-order MAML (M = 5) over the 2-D length
+# The custom_quadruped-2d meta-policy shipped until 2026-12-13 (trained with locked
+# abduction joints; now examples/train_reptile_2d.yaml): first-order MAML (M = 5) over the 2-D length
 # space [0.6, 1.4]^2, on flat ground, hills and steps mixed with the terrain curriculum,
 # fine-tuned from the flat-ground policy custom_quadruped-2d-flat. Hours on 2 cores:
 #   legforge train examples/train_meta_2d.yaml --out ~/legforge-runs/meta-2d

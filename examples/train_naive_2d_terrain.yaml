@@ -1,7 +1,8 @@
 # The shipped custom_quadruped-2d-naive policy, stage 2: the flat-ground policy
-# (examples/train_naive_2d.yaml) fine-tuned on flat ground, hills and steps mixed, each
-# terrain its own columns of the curriculum, with the same recipe (stiff joints, the
-# striding generator, designs redrawn at each robot's episode end):
+# custom_quadruped-2d-naive-flat (examples/train_naive_2d.yaml) fine-tuned on flat ground,
+# hills and steps mixed, each terrain its own columns of the curriculum, with the same
+# recipe (stiff joints, the striding generator, designs redrawn at each robot's episode
+# end); 700 PPO updates, 17.9M samples, about 50 minutes on 2 cores:
 #   legforge train examples/train_naive_2d_terrain.yaml --out ~/legforge-runs/naive-2d-terrain
 robot:
   type: custom_quadruped
@@ -24,5 +25,5 @@ training:
     - {type: flat}
     - {type: hills}
     - {type: steps}
-  init_policy: custom_quadruped-2d-naive
+  init_policy: custom_quadruped-2d-naive-flat
 seed: 0

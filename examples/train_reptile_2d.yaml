@@ -1,4 +1,5 @@
-# A meta-fine-tune for issue 16's fair comparison: Reptile over the 2-D length space on
+# The shipped custom_quadruped-2d meta-policy, a meta-fine-tune for issue 16's fair
+# comparison (examples/compare_2d.yaml): Reptile over the 2-D length space on
 # flat ground, hills and steps, whose inner loop is exactly the scoring's adaptation
 # (K = U = 5 PPO updates of T = 50 steps on N = 300 robots, a fresh Adam at 5e-4), started
 # from the naive terrain run half-way (its model_350, 25.6M + 8.96M samples) and trained for
