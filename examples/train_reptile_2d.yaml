@@ -7,6 +7,9 @@
 # 9.0M), so that it and custom_quadruped-2d-naive have equal samples (MODELS.md):
 #   legforge train examples/train_reptile_2d.yaml --out ~/legforge-runs/reptile-2d \
 #     --init-policy ~/legforge-runs/naive-2d-terrain/checkpoints/model_350.pt
+# (that run folder is made by examples/train_naive_2d_terrain.yaml; without it,
+# --init-policy custom_quadruped-2d-naive starts from the shipped naive policy's end, and
+# the two no longer have equal samples). About 20 minutes on 2 cores.
 robot:
   type: custom_quadruped
   kp_nm_rad: 300
