@@ -39,7 +39,9 @@ class Plugin(abc.ABC):
         return state
 
     def __setstate__(self, state):
-        config = {k: v for k, v in state["config"].items() if k != "type"}
+        # the section's own keys (type; a robot's design list) are not the plugin's
+        fields = type(self).Config.model_fields
+        config = {k: v for k, v in state["config"].items() if k in fields}
         self.__dict__.update({**state, "config": type(self).Config.model_validate(config)})
 
     @classmethod

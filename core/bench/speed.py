@@ -165,44 +165,38 @@ def bench_train(exp: Experiment, iterations: int = 3, repeats: int = 3, progress
 
 
 def bench_optimize(
-    exp: Experiment, policy: str | None, population: int = 35, generations: int = 30, progress=None
+    exp: Experiment,
+    policy: str | None,
+    population: int = 35,
+    generations: int = 30,
+    progress=None,
+    variants: list[dict] | None = None,
 ) -> dict:
     """One measured generation at the experiment's protocol, split and extrapolated.
 
     The floor is this machine's physics (the same env steps at the raw rate of a replayed
-    batch) plus the bare rsl-rl PPO updates; the rest is policy inference and our code.
+    batch) plus the PPO updates; the rest is policy inference and our code. ``variants``
+    (each ``{"batched": True | False | "auto", "precision": str}``) measures one generation
+    per variant in this run, the same designs each time; the top-level figures are the
+    first variant's.
     """
-    import tempfile
-
-    from legforge.design.optimization import _evaluator, make_optimizer
-    from legforge.runs.folder import RunFolder
-
     size = {"population": population, "generations": generations}
     exp = override(exp, {"optimizer": size}, f"--population {population}")
-    evaluator, pol = _evaluator(exp, policy)
-    optimizer = make_optimizer(exp)
     a, e = exp.adaptation, exp.evaluation
-    with tempfile.TemporaryDirectory() as tmp:
-        folder = RunFolder(Path(tmp) / "run")
-        folder.create({"bench": True})
-        t0 = time.perf_counter()
-        designs = optimizer.ask()
-        ask_s = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        results = evaluator.evaluate(designs, seed=exp.seed)
-        evaluate_s = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        for i, r in enumerate(results):
-            folder.append_evaluation({"generation": 0, "index": i, **r})
-        optimizer.tell(designs, [r["cost"] for r in results])
-        folder.save_optimizer(0, optimizer)
-        bookkeeping_s = ask_s + time.perf_counter() - t0
-    generation_s = evaluate_s + bookkeeping_s
-    split = {
-        k: sum(r["timing_s"][k] for r in results) / len(results)
-        for k in ("sim", "policy", "update")
-    }
-    per_candidate = generation_s / len(results)
+    variants = variants or [{"batched": a.batched, "precision": exp.training.precision}]
+    designs = None
+    measured = []
+    for v in variants:
+        changes = {
+            "adaptation": {"batched": v["batched"]},
+            "training": {"precision": v["precision"]},
+        }
+        r, designs = _one_generation(
+            override(exp, changes, "--updates/--precisions"), policy, designs
+        )
+        measured.append({**v, **r})
+        if progress:
+            progress(measured[-1])
     # the floor: the same number of env steps at the raw physics rate of a replayed batch
     env = _env(exp.robot.type, exp.terrain.type, min(2048, a.num_envs * population), 0, exp.seed)
     rng = np.random.default_rng(0)
@@ -210,9 +204,21 @@ def bench_optimize(
     physics_rate = statistics.median(bench_env_once(env, 20, rng)[1] for _ in range(3))
     env_steps = a.num_envs * (a.updates * a.steps_per_env + e.steps)
     floor_sim = env_steps / physics_rate
-    floor = floor_sim + split["update"]
+    for m in measured:
+        m["above_physics_floor"] = m["per_candidate_s"] / floor_sim
+        m["above_floor"] = m["per_candidate_s"] / (floor_sim + m["per_candidate_split_s"]["update"])
+        m["vs_first"] = measured[0]["per_candidate_s"] / m["per_candidate_s"]
+        m["update_vs_first"] = (
+            measured[0]["per_candidate_split_s"]["update"] / m["per_candidate_split_s"]["update"]
+        )
+        m["full_run_h"] = (generations * population + 1) * m["per_candidate_s"] / 3600
+        m["cost_change_vs_first"] = max(
+            abs(c - c0) / max(abs(c0), 1e-12)
+            for c, c0 in zip(m["costs"], measured[0]["costs"], strict=True)
+        )
+    first = measured[0]
     return {
-        "policy": pol.path,
+        "policy": first.pop("policy"),
         "population": population,
         "generations": generations,
         "protocol": {
@@ -221,21 +227,59 @@ def bench_optimize(
             "num_envs": a.num_envs,
             "scoring_steps": e.steps,
         },
-        "generation_s": generation_s,
-        "per_candidate_s": per_candidate,
-        "per_candidate_split_s": split,
-        "bookkeeping_s": bookkeeping_s,
-        "bookkeeping_share": bookkeeping_s / generation_s,
+        **{k: v for k, v in first.items() if k != "costs"},
         "physics_steps_per_s": physics_rate,
         "floor_per_candidate_s": {
             "physics": floor_sim,
-            "ppo_update": split["update"],
-            "total": floor,
+            "ppo_update": first["per_candidate_split_s"]["update"],
+            "total": floor_sim + first["per_candidate_split_s"]["update"],
         },
-        "above_floor": per_candidate / floor,
-        "ppo_update_share": split["update"] / per_candidate,  # of a candidate's wall time
-        "full_run_h": (generations * population + 1) * per_candidate / 3600,
+        "ppo_update_share": first["per_candidate_split_s"]["update"] / first["per_candidate_s"],
+        "variants": [{k: v for k, v in m.items() if k != "policy"} for m in measured]
+        if len(measured) > 1
+        else None,
     }
+
+
+def _one_generation(exp: Experiment, policy: str | None, designs) -> tuple[dict, list]:
+    """Ask (unless ``designs`` are given), evaluate, record and tell one generation."""
+    import tempfile
+
+    from legforge.design.optimization import _evaluator, make_optimizer
+    from legforge.runs.folder import RunFolder
+
+    evaluator, pol = _evaluator(exp, policy)
+    optimizer = make_optimizer(exp)
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = RunFolder(Path(tmp) / "run")
+        folder.create({"bench": True})
+        t0 = time.perf_counter()
+        asked = optimizer.ask()
+        designs = asked if designs is None else designs
+        ask_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        results = evaluator.evaluate(designs, seed=exp.seed)
+        evaluate_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        for i, r in enumerate(results):
+            folder.append_evaluation({"generation": 0, "index": i, **r})
+        optimizer.tell(asked, [r["cost"] for r in results])
+        folder.save_optimizer(0, optimizer)
+        bookkeeping_s = ask_s + time.perf_counter() - t0
+    generation_s = evaluate_s + bookkeeping_s
+    split = {
+        k: sum(r["timing_s"][k] for r in results) / len(results)
+        for k in ("sim", "policy", "update")
+    }
+    return {
+        "policy": pol.path,
+        "generation_s": generation_s,
+        "per_candidate_s": generation_s / len(results),
+        "per_candidate_split_s": split,
+        "bookkeeping_s": bookkeeping_s,
+        "bookkeeping_share": bookkeeping_s / generation_s,
+        "costs": [r["cost"] for r in results],
+    }, designs
 
 
 def bench_executors(

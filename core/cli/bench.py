@@ -112,19 +112,54 @@ def bench_optimize_cmd(
     policy: str = typer.Option(None, help="Meta-policy (default: the file's policy:)."),
     population: int = typer.Option(35, help="Candidates in the measured generation."),
     generations: int = typer.Option(30, help="Generations to extrapolate to."),
+    updates: str = typer.Option(
+        None,
+        help="Update forms to compare in this run: batched,sequential,auto (default: the file's).",
+    ),
+    precisions: str = typer.Option(
+        None, help="Precisions to compare in this run: fp32,bf16,auto (default: the file's)."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
-    """Wall time per candidate (sim / policy / PPO update), floor, full-run extrapolation."""
+    """Wall time per candidate (sim / policy / PPO update), floor, full-run extrapolation;
+    with --updates / --precisions one generation per combination, the same designs."""
     from legforge.bench.speed import bench_optimize
 
     exp = experiment_file(file)
+    forms = {"batched": True, "sequential": False, "auto": "auto"}
+    names = {True: "batched", False: "sequential", "auto": "auto"}
     try:
-        r = bench_optimize(exp, policy, population, generations)
+        chosen = [u.strip() for u in (updates or "").split(",") if u.strip()]
+        bad = [u for u in chosen if u not in forms]
+        if bad:
+            raise UserError(f"--updates: {bad[0]!r} is not one of batched, sequential, auto.")
+        batched = [forms[u] for u in chosen] or [exp.adaptation.batched]
+        precision = [p.strip() for p in (precisions or "").split(",") if p.strip()]
+        precision = precision or [exp.training.precision]
+        variants = [{"batched": b, "precision": p} for p in precision for b in batched]
+
+        def show(m):
+            if not as_json and len(variants) > 1:
+                form = names[m["batched"]]
+                console.print(
+                    f"{m['precision']} {form}: {m['per_candidate_s']:.2f} s per candidate, "
+                    f"PPO update {m['per_candidate_split_s']['update']:.2f} s",
+                    highlight=False,
+                )
+
+        r = bench_optimize(exp, policy, population, generations, show, variants)
     except UserError as exc:
         fail(exc)
     if as_json:
         typer.echo(json.dumps(r, indent=2))
         return
+    for m in r["variants"] or []:
+        form = names[m["batched"]]
+        console.print(
+            f"{m['precision']} {form}: {m['vs_first']:.2f}x the first per candidate, PPO "
+            f"update {m['update_vs_first']:.2f}x; costs within {m['cost_change_vs_first']:.1e}",
+            highlight=False,
+        )
     s, f = r["per_candidate_split_s"], r["floor_per_candidate_s"]
     console.print(
         f"one generation of {r['population']}: {r['generation_s']:.1f} s, "
@@ -133,7 +168,7 @@ def bench_optimize_cmd(
         f"{r['bookkeeping_share']:.2%}\n"
         f"floor per candidate {f['total']:.2f} s (physics {f['physics']:.2f} at "
         f"{r['physics_steps_per_s']:.0f} steps/s, PPO update {f['ppo_update']:.2f}); "
-        f"{r['above_floor']:.2f}x the floor\n"
+        f"{r['above_floor']:.2f}x the floor, {r['above_physics_floor']:.2f}x the physics alone\n"
         f"{r['generations']} x {r['population']} candidates: {r['full_run_h']:.2f} h here",
         highlight=False,
     )

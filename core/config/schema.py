@@ -89,6 +89,13 @@ class AdaptationConfig(Section):
         300, ge=1, description="Parallel simulations N (a candidate is scored on the same ones)."
     )
     learning_rate: float = Field(5e-4, gt=0, description="Adam step size.")
+    batched: bool | Literal["auto"] = Field(
+        "auto",
+        description="true: update every candidate's PPO in one stacked computation (the same "
+        "mini-batches and steps as rsl-rl's update, equal to float rounding); false: rsl-rl's "
+        "PPO.update one candidate after another; auto: batched under bf16 (1.6x faster for 35 "
+        "candidates here), one after another under fp32 (where batching is 6% slower).",
+    )
     parameters: Literal["all", "head", "bias"] = Field(
         "all",
         description="What adaptation (and meta-training's inner loop) updates in the actor: "

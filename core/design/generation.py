@@ -76,7 +76,7 @@ class GenerationEvaluator:
             environment=self.exp.environment,
         )
         learners = make_learners(env, count, self.weights, self.exp.training, a, self.device)
-        stats = adapt_together(env, learners, a.updates, seed, timing)
+        stats = adapt_together(env, learners, a.updates, seed, timing, a.batched)
         adapt_rewards = np.array([[s.mean_reward for s in per] for per in stats])
         signals = self._score(env, learners, e.steps, n, seed, timing)
         results = []

@@ -90,11 +90,21 @@ def select_adapted(learner: Learner, parameters: str) -> None:
 
 
 def adapt_together(
-    env: BatchEnv, learners: list[Learner], updates: int, seed: int, timing: Timing | None = None
+    env: BatchEnv,
+    learners: list[Learner],
+    updates: int,
+    seed: int,
+    timing: Timing | None = None,
+    batched: bool | str = "auto",
 ) -> list[list[Stats]]:
-    """U PPO updates for every learner on its slice; ``Stats`` per learner per update."""
+    """U PPO updates for every learner on its slice; ``Stats`` per learner per update.
+    ``batched``: all learners' updates as one stacked computation (``batched_update``),
+    else rsl-rl's ``PPO.update`` one learner after another; ``auto``: batched where the
+    updates run under bf16 (only there do stacked products beat one after another)."""
     timing = timing or Timing()
-    cohort = Cohort(env, learners, seed=seed)
+    if batched == "auto":
+        batched = learners[0].alg.use_mixed_precision
+    cohort = Cohort(env, learners, seed=seed, batched=batched)
     stats = [[] for _ in learners]
     for _ in range(updates):
         before = Timing(timing.sim_s, timing.policy_s, timing.update_s)
@@ -142,7 +152,8 @@ class Adapter:
         self.env.reseed(self.seed)
         self.env.set_designs(np.tile(np.asarray(design, float), (self.env.num_envs, 1)))
         prepare(self.learner, weights, self.adaptation.learning_rate, self.adaptation.parameters)
-        stats = adapt_together(self.env, [self.learner], updates, self.seed)[0]
+        a = self.adaptation
+        stats = adapt_together(self.env, [self.learner], updates, self.seed, batched=a.batched)[0]
         self.learner.refresh_obs()
         return self.learner.state(), stats
 

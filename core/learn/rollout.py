@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 
 import torch
 
+from legforge.learn.batched import batched_update
+
 
 @dataclass
 class Timing:
@@ -132,11 +134,12 @@ class Cohort:
 
     With ``seed`` each learner draws its action noise and mini-batches from its own torch
     stream seeded by ``seed`` (so a candidate's adaptation does not depend on the others in
-    its batch); without, all draw from torch's global stream (plain training).
+    its batch); without, all draw from torch's global stream (plain training). ``batched``
+    (seeded cohorts only) updates every learner in one stacked computation.
     """
 
-    def __init__(self, env, learners: list, seed: int | None = None):
-        self.env, self.learners = env, learners
+    def __init__(self, env, learners: list, seed: int | None = None, batched: bool = False):
+        self.env, self.learners, self.batched = env, learners, batched and seed is not None
         self.n = env.num_envs // len(learners)
         self.rng = None
         if seed is not None:
@@ -187,10 +190,13 @@ class Cohort:
 
     def update(self, timing: Timing) -> list[dict]:
         """One PPO update per learner, each on its own stream; their losses."""
-        losses = []
-        for c, learner in enumerate(self.learners):
-            t0 = time.perf_counter()
-            with _rng(self.rng, c):
-                losses.append(learner.alg.update())
-            timing.update_s += time.perf_counter() - t0
+        t0 = time.perf_counter()
+        if self.batched:
+            losses = batched_update(self.learners, self.rng)
+        else:
+            losses = []
+            for c, learner in enumerate(self.learners):
+                with _rng(self.rng, c):
+                    losses.append(learner.alg.update())
+        timing.update_s += time.perf_counter() - t0
         return losses

@@ -104,7 +104,8 @@ def meta_update(run, meta: MetaConfig, task_step) -> Stats:
         env.set_designs(np.tile(design, (run.exp.training.num_envs, 1)))
         prepare(learner, theta, meta.inner_learning_rate, run.exp.adaptation.parameters)
         seed = int(run.rng.integers(2**31))
-        for s in adapt_together(env, [learner], meta.inner_steps, seed)[0]:
+        batched = run.exp.adaptation.batched
+        for s in adapt_together(env, [learner], meta.inner_steps, seed, batched=batched)[0]:
             total.add(s)
         learner.refresh_obs()
         start, end = task_step(theta, learner.state(), total)

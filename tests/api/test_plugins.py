@@ -147,3 +147,20 @@ def test_check_plugin_steps_a_robot_and_names_what_its_contract_misses():
 
     with pytest.raises(AssertionError, match="diverged or gave non-finite|fails with this robot"):
         check_plugin(NoStance)
+
+
+def test_a_robot_from_an_experiment_survives_a_copy(write_yaml):
+    import copy
+
+    from legforge.config.loader import load_experiment
+    from legforge.sim.builders import model_factory
+
+    from ..conftest import VALID
+
+    robot = model_factory(load_experiment(write_yaml(VALID))).robot
+    clone = copy.deepcopy(robot)  # a section config (with its design list) pickles as data
+    assert type(clone) is type(robot)
+    fields = type(robot).Config.model_fields
+    assert {k: getattr(clone.config, k) for k in fields} == {
+        k: getattr(robot.config, k) for k in fields
+    }

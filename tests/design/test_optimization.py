@@ -131,8 +131,11 @@ def test_unknown_nevergrad_name_is_a_clear_error():
 # --- the loop -------------------------------------------------------------------------
 
 
-def test_candidate_cost_does_not_depend_on_its_batch(experiment):
-    exp = load_experiment(experiment())
+@pytest.mark.parametrize("batched, precision", [(False, "fp32"), (True, "fp32"), (True, "bf16")])
+def test_candidate_cost_does_not_depend_on_its_batch(experiment, batched, precision):
+    adaptation = {**TRAIN["adaptation"], "batched": batched}
+    training = {**TRAIN["training"], "precision": precision}
+    exp = load_experiment(experiment(adaptation=adaptation, training=training))
     evaluator, _ = _evaluator(exp, None)
     a, b = np.array([0.8, 1.1]), np.array([1.3, 0.7])
     together = evaluator.evaluate([a, b], seed=5)
@@ -208,6 +211,19 @@ def test_bench_optimize_and_train_commands(experiment):
     assert out["per_candidate_s"] > 0 and out["floor_per_candidate_s"]["total"] > 0
     assert set(out["per_candidate_split_s"]) == {"sim", "policy", "update"}
     assert out["full_run_h"] == pytest.approx((3 * 2 + 1) * out["per_candidate_s"] / 3600)
+    assert out["variants"] is None
+    r = run_cli(
+        "bench", "optimize", path, "--population", "2", "--updates", "sequential,batched",
+        "--json",
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    first, second = json.loads(r.stdout)["variants"]
+    assert (first["batched"], second["batched"]) == (False, True)
+    assert second["vs_first"] == pytest.approx(first["per_candidate_s"] / second["per_candidate_s"])
+    # the same designs, updates equal to float rounding: costs equal or nearly
+    assert second["cost_change_vs_first"] < 1e-3
+    r = run_cli("bench", "optimize", path, "--updates", "both")
+    assert r.returncode == 2 and "'both' is not one of batched, sequential, auto" in r.stderr
     r = run_cli("bench", "train", path, "--iterations", "1", "--repeats", "1", "--json")
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
