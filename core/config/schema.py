@@ -89,7 +89,7 @@ class AdaptationConfig(Section):
         300, ge=1, description="Parallel simulations N (a candidate is scored on the same ones)."
     )
     learning_rate: float = Field(5e-4, gt=0, description="Adam step size.")
-    batched: bool | Literal["auto"] = Field(
+    batched: Literal[True, False, "auto"] = Field(
         "auto",
         description="true: update every candidate's PPO in one stacked computation (the same "
         "mini-batches and steps as rsl-rl's update, equal to float rounding); false: rsl-rl's "
