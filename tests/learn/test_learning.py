@@ -555,8 +555,8 @@ def test_reptile_with_one_design_and_a_full_step_lands_on_the_adapted_weights(ti
     theta = run.learner.state()
     seen = {}
 
-    def adapt_and_record(env, learners, updates, seed):
-        out = adapt_together(env, learners, updates, seed)
+    def adapt_and_record(env, learners, updates, seed, **options):
+        out = adapt_together(env, learners, updates, seed, **options)
         seen["adapted"] = learners[0].state()
         return out
 
