@@ -93,8 +93,8 @@ class AdaptationConfig(Section):
         "auto",
         description="true: update every candidate's PPO in one stacked computation (the same "
         "mini-batches and steps as rsl-rl's update, equal to float rounding); false: rsl-rl's "
-        "PPO.update one candidate after another; auto: batched under bf16 (1.6x faster for 35 "
-        "candidates here), one after another under fp32 (where batching is 6% slower).",
+        "PPO.update one candidate after another; auto: batched under bf16 (updates 1.5x faster "
+        "for 35 candidates here), one after another under fp32 (where batching is slower).",
     )
     parameters: Literal["all", "head", "bias"] = Field(
         "all",
