@@ -22,11 +22,12 @@ LOG_SQRT_2PI = math.log(math.sqrt(2 * math.pi))
 
 
 class Stacked:
-    """One network's tensors for C learners: ``layers`` [(weight (C, out, in), bias (C, 1,
-    out))], the trainable leaves, and where each came from (to write the result back)."""
+    """One network's tensors for C learners: ``leaves`` name -> (C, ...) (weights (C, out,
+    in)), the names of each linear layer's weight and bias in order, and where each tensor
+    came from (to write the result back)."""
 
     def __init__(self, models: list[torch.nn.Module]):
-        linear = [[m for m in model.mlp if isinstance(m, torch.nn.Linear)] for model in models]
+        linear = [m for m in models[0].mlp if isinstance(m, torch.nn.Linear)]
         self.sources = [list(model.named_parameters()) for model in models]
         self.names = [n for n, _ in self.sources[0]]
         self.leaves = {
@@ -36,7 +37,7 @@ class Stacked:
             for name in self.names
         }
         index = {id(p): n for n, p in self.sources[0]}
-        self.layer_names = [(index[id(layer.weight)], index[id(layer.bias)]) for layer in linear[0]]
+        self.layer_names = [(index[id(layer.weight)], index[id(layer.bias)]) for layer in linear]
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         """``x`` (C, B, in) -> (C, B, out): linear layers with ELU between them."""
@@ -149,7 +150,7 @@ class _Adam:
                 }
 
 
-def _flat(learner, obs_key: str = "policy") -> dict[str, torch.Tensor]:
+def _flat(learner) -> dict[str, torch.Tensor]:
     """A learner's rollout storage flattened to (S, ...), observations through each
     network's normaliser (fixed during an update, as in rsl-rl)."""
     st, alg = learner.alg.storage, learner.alg
@@ -168,22 +169,16 @@ def _flat(learner, obs_key: str = "policy") -> dict[str, torch.Tensor]:
         }
 
 
-class _Streams:
-    """Draws on each learner's own torch stream (or, without streams, the global one)."""
+def _draw(states: list | None, count: int, sample) -> list:
+    """``sample()`` once per learner, each on its own torch stream (``rollout._rng``; without
+    streams all on the global one)."""
+    from legforge.learn.rollout import _rng  # rollout imports this module
 
-    def __init__(self, states: list | None, count: int):
-        self.states, self.count = states, count
-
-    def draw(self, sample) -> list:
-        if self.states is None:
-            return [sample() for _ in range(self.count)]
-        saved, out = torch.get_rng_state(), []
-        for c in range(self.count):
-            torch.set_rng_state(self.states[c])
+    out = []
+    for c in range(count):
+        with _rng(states, c):
             out.append(sample())
-            self.states[c] = torch.get_rng_state()
-        torch.set_rng_state(saved)
-        return out
+    return out
 
 
 def _losses(stacks: dict[str, Stacked], mb: dict, alg):
@@ -233,8 +228,9 @@ def batched_update(learners: list, rng_states: list | None = None) -> list[dict]
     stacked = {k: torch.stack([d[k] for d in data]) for k in data[0]}  # (C, S, ...)
     size, actions = stacked["actions"].shape[1:]
     batch = size // alg0.num_mini_batches
-    streams = _Streams(rng_states, count)
-    perms = torch.stack(streams.draw(lambda: torch.randperm(alg0.num_mini_batches * batch)))
+    perms = torch.stack(
+        _draw(rng_states, count, lambda: torch.randperm(alg0.num_mini_batches * batch))
+    )
     stacks = {
         "actor": Stacked([learner.alg.actor for learner in learners]),
         "critic": Stacked([learner.alg.critic for learner in learners]),
@@ -251,7 +247,7 @@ def batched_update(learners: list, rng_states: list | None = None) -> list[dict]
             mb = {k: v[rows, idx] for k, v in stacked.items()}  # (C, B, ...)
             # rsl-rl's update samples actions it never uses (stochastic_output=True); the
             # same draws keep every stream where rsl-rl's update would leave it
-            streams.draw(lambda: torch.randn(batch, actions))
+            _draw(rng_states, count, lambda: torch.randn(batch, actions))
             with torch.autocast(device, dtype=torch.bfloat16, enabled=alg0.use_mixed_precision):
                 value_loss, surrogate, entropy, kl = _losses(stacks, mb, alg0)
                 loss = surrogate + alg0.value_loss_coef * value_loss - alg0.entropy_coef * entropy

@@ -80,9 +80,8 @@ def test_batched_update_matches_rsl_rl_learner_by_learner(tiny, schedule, parame
         got, want = params(learners[c]), params(ref)
         for k in want:
             torch.testing.assert_close(got[k], want[k], **tol)
-            assert (got[k] - want[k]).abs().float().mean() < tol[
-                "atol"
-            ] / 10  # rare, not systematic
+            mean_gap = (got[k] - want[k]).abs().float().mean()
+            assert mean_gap < tol["atol"] / 10  # the large gaps are rare, not systematic
         for k in expected:
             assert losses[c][k] == pytest.approx(
                 expected[k], rel=1e-4 if precision == "fp32" else 2e-2, abs=1e-6
