@@ -19,6 +19,7 @@ import torch
 from legforge.api.registry import get_registry
 from legforge.config.overrides import override
 from legforge.config.schema import CommandRanges, Experiment
+from legforge.learn.ppo import resolve_device, resolve_precision
 from legforge.sim.builders import robot_dims
 from legforge.sim.env import BatchEnv
 from legforge.sim.factory import ModelFactory
@@ -183,18 +184,20 @@ def bench_optimize(
     size = {"population": population, "generations": generations}
     exp = override(exp, {"optimizer": size}, f"--population {population}")
     a, e = exp.adaptation, exp.evaluation
-    variants = variants or [{"batched": a.batched, "precision": exp.training.precision}]
+    variants = variants or [{"batched": a.batched, "precision": a.precision}]
     designs = None
     measured = []
     for v in variants:
-        changes = {
-            "adaptation": {"batched": v["batched"]},
-            "training": {"precision": v["precision"]},
-        }
+        changes = {"adaptation": {"batched": v["batched"], "precision": v["precision"]}}
         r, designs = _one_generation(
             override(exp, changes, "--updates/--precisions"), policy, designs
         )
-        measured.append({**v, **r})
+        ran = resolve_precision(v["precision"], resolve_device(exp.training.device))
+        as_run = {
+            "precision_run": ran,
+            "batched_run": ran == "bf16" if v["batched"] == "auto" else v["batched"],
+        }
+        measured.append({**v, **as_run, **r})
         if progress:
             progress(measured[-1])
     # the floor: the same number of env steps at the raw physics rate of a replayed batch

@@ -135,14 +135,21 @@ def bench_optimize_cmd(
             raise UserError(f"--updates: {bad[0]!r} is not one of batched, sequential, auto.")
         batched = [forms[u] for u in chosen] or [exp.adaptation.batched]
         precision = [p.strip() for p in (precisions or "").split(",") if p.strip()]
-        precision = precision or [exp.training.precision]
+        precision = precision or [exp.adaptation.precision]
         variants = [{"batched": b, "precision": p} for p in precision for b in batched]
+
+        def label(m) -> str:  # what was asked, and what auto resolved to here
+            precision, form = m["precision"], names[m["batched"]]
+            if precision == "auto":
+                precision = f"auto ({m['precision_run']})"
+            if form == "auto":
+                form = f"auto ({names[m['batched_run']]})"
+            return f"{precision} {form}"
 
         def show(m):
             if not as_json and len(variants) > 1:
-                form = names[m["batched"]]
                 console.print(
-                    f"{m['precision']} {form}: {m['per_candidate_s']:.2f} s per candidate, "
+                    f"{label(m)}: {m['per_candidate_s']:.2f} s per candidate, "
                     f"PPO update {m['per_candidate_split_s']['update']:.2f} s",
                     highlight=False,
                 )
@@ -154,15 +161,14 @@ def bench_optimize_cmd(
         typer.echo(json.dumps(r, indent=2))
         return
     for m in r["variants"] or []:
-        form = names[m["batched"]]
         console.print(
-            f"{m['precision']} {form}: {m['vs_first']:.2f}x the first per candidate, PPO "
+            f"{label(m)}: {m['vs_first']:.2f}x the first per candidate, PPO "
             f"update {m['update_vs_first']:.2f}x; costs within {m['cost_change_vs_first']:.1e}",
             highlight=False,
         )
     s, f = r["per_candidate_split_s"], r["floor_per_candidate_s"]
     console.print(
-        f"one generation of {r['population']}: {r['generation_s']:.1f} s, "
+        f"one generation of {r['population']} ({label(r)}): {r['generation_s']:.1f} s, "
         f"{r['per_candidate_s']:.2f} s per candidate (sim {s['sim']:.2f}, policy "
         f"{s['policy']:.2f}, PPO update {s['update']:.2f}); optimiser and bookkeeping "
         f"{r['bookkeeping_share']:.2%}\n"

@@ -74,6 +74,13 @@ class EnvironmentConfig(Section):
         description="The trajectory generator strides at the commanded velocity and yaw "
         "rate (the paper's only lifts the feet; the policy makes every stride).",
     )
+    swing_clearance_share: float = Field(
+        0.12,  # our choice, the same for every preset
+        gt=0,
+        le=0.5,
+        description="The generator's swing height as a share of the leg (thigh + shank): "
+        "0.12 lifts the nominal 0.7 m leg's feet 8.4 cm.",
+    )
 
     @model_validator(mode="before")
     @classmethod

@@ -64,9 +64,10 @@ class TrainingConfig(Section):
     )
     precision: Literal["fp32", "bf16", "auto"] = Field(
         "fp32",
-        description="PPO update arithmetic (training and adaptation): fp32, bf16 autocast "
-        "(rsl-rl's mixed precision; fp32 master weights), or auto: bf16 where the device "
-        "computes it in hardware (CPUs with AMX or AVX-512 bf16, CUDA GPUs with bf16).",
+        description="Training's PPO update arithmetic (meta-training's inner loops included): "
+        "fp32, bf16 autocast (rsl-rl's mixed precision; fp32 master weights), or auto: bf16 "
+        "where the device computes it in hardware (CPUs with AMX or AVX-512 bf16, CUDA GPUs "
+        "with bf16). Scoring's adaptation has its own, adaptation.precision.",
     )
     commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
     checkpoint_every: int = Field(50, ge=1, description="Iterations between checkpoints.")
@@ -89,11 +90,18 @@ class AdaptationConfig(Section):
         300, ge=1, description="Parallel simulations N (a candidate is scored on the same ones)."
     )
     learning_rate: float = Field(5e-4, gt=0, description="Adam step size.")
+    precision: Literal["fp32", "bf16", "auto"] = Field(
+        "auto",
+        description="The adaptation's PPO update arithmetic (optimisation, evaluate --adapt, "
+        "compare, export): fp32, bf16 autocast (fp32 master weights), or auto: bf16 where the "
+        "device computes it in hardware (CPUs with AMX or AVX-512 bf16, CUDA GPUs with bf16), "
+        "else fp32. Costs differ from fp32's by float rounding (BENCHMARKS.md).",
+    )
     batched: Literal[True, False, "auto"] = Field(
         "auto",
         description="true: update every candidate's PPO in one stacked computation (the same "
         "mini-batches and steps as rsl-rl's update, equal to float rounding); false: rsl-rl's "
-        "PPO.update one candidate after another; auto: batched under bf16 (updates 1.5x faster "
+        "PPO.update one candidate after another; auto: batched under bf16 (updates 2x faster "
         "for 35 candidates here), one after another under fp32 (where batching is slower).",
     )
     parameters: Literal["all", "head", "bias"] = Field(

@@ -35,6 +35,11 @@ class EnvSlice:
         return self.env.get_observations()[self.sl]
 
 
+def adapting(training, adaptation):
+    """``training``'s PPO settings with the adaptation's arithmetic (``adaptation.precision``)."""
+    return training.model_copy(update={"precision": adaptation.precision})
+
+
 def make_learners(
     env: BatchEnv, count: int, weights: dict, training, adaptation, device: str = "cpu"
 ) -> list[Learner]:
@@ -44,7 +49,7 @@ def make_learners(
     for c in range(count):
         learner = Learner(
             EnvSlice(env, c, n),
-            training,
+            adapting(training, adaptation),
             adaptation.steps_per_env,
             adaptation.learning_rate,
             device,
@@ -144,7 +149,11 @@ class Adapter:
             environment=environment,
         )
         self.learner = Learner(
-            self.env, training, adaptation.steps_per_env, adaptation.learning_rate, device
+            self.env,
+            adapting(training, adaptation),
+            adaptation.steps_per_env,
+            adaptation.learning_rate,
+            device,
         )
 
     def adapt(self, weights: dict, design, updates: int | None = None) -> tuple[dict, list[Stats]]:

@@ -106,9 +106,8 @@ class BatchEnv(VecEnv):
         """One random stream per environment; environment i of every group gets the same one.
 
         So each group (one candidate design in an optimisation) meets the same commands,
-        spawn points and friction whatever the others do, and a rollout does not depend
-        on which other simulations share the batch.
-        """
+        spawn points and friction whatever the others do: a rollout does not depend on
+        which other simulations share the batch."""
         self.seed = seed
         self.streams = [
             np.random.default_rng([seed, i % self.group_size]) for i in range(self.num_envs)
@@ -194,7 +193,8 @@ class BatchEnv(VecEnv):
         geometry = self.geometry.subset(ids)
         self.stance[ids] = geometry.forward(pose)  # (n, legs, 3), relative to the HAA joints
         self.standing_height[ids] = geometry.standing_height(pose, self.foot_radius)
-        self.clearance = gait.CLEARANCE_SHARE * (self.geometry.thigh + self.geometry.shank)
+        legs_m = self.geometry.thigh + self.geometry.shank
+        self.clearance = self.environment.swing_clearance_share * legs_m
 
     # --- resets ----------------------------------------------------------------------
 

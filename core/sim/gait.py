@@ -14,7 +14,6 @@ from __future__ import annotations
 import numpy as np
 
 BASE_FREQUENCY_HZ = 1.25  # our choice: a trot at 1.25 Hz, as in Lee et al. 2020
-CLEARANCE_SHARE = 0.12  # swing height as a share of (thigh + shank)
 
 
 def phase_offsets(legs) -> np.ndarray:

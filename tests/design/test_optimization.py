@@ -133,9 +133,8 @@ def test_unknown_nevergrad_name_is_a_clear_error():
 
 @pytest.mark.parametrize("batched, precision", [(False, "fp32"), (True, "fp32"), (True, "bf16")])
 def test_candidate_cost_does_not_depend_on_its_batch(experiment, batched, precision):
-    adaptation = {**TRAIN["adaptation"], "batched": batched}
-    training = {**TRAIN["training"], "precision": precision}
-    exp = load_experiment(experiment(adaptation=adaptation, training=training))
+    adaptation = {**TRAIN["adaptation"], "batched": batched, "precision": precision}
+    exp = load_experiment(experiment(adaptation=adaptation))
     evaluator, _ = _evaluator(exp, None)
     a, b = np.array([0.8, 1.1]), np.array([1.3, 0.7])
     together = evaluator.evaluate([a, b], seed=5)
@@ -214,11 +213,12 @@ def test_bench_optimize_and_train_commands(experiment):
     assert out["variants"] is None
     r = run_cli(
         "bench", "optimize", path, "--population", "2", "--updates", "sequential,batched",
-        "--json",
+        "--precisions", "fp32", "--json",
     )  # fmt: skip
     assert r.returncode == 0, r.stderr
     first, second = json.loads(r.stdout)["variants"]
     assert (first["batched"], second["batched"]) == (False, True)
+    assert first["precision_run"] == second["precision_run"] == "fp32"
     assert second["vs_first"] == pytest.approx(first["per_candidate_s"] / second["per_candidate_s"])
     # the same designs, updates equal to float rounding: costs equal or nearly
     assert second["cost_change_vs_first"] < 1e-3

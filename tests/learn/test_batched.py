@@ -15,10 +15,12 @@ from .test_learning import tiny  # noqa: F401  (fixture)
 DESIGNS = np.array([[0.8, 1.1], [1.3, 0.7], [1.0, 1.0]])
 
 
-def filled(exp, designs, seed=4, parameters="all", **training):
+def filled(exp, designs, seed=4, parameters="all", precision="fp32", **training):
     """Learners for ``designs`` on one batch, each with one rollout in its storage."""
     n = exp.adaptation.num_envs
-    adaptation = exp.adaptation.model_copy(update={"parameters": parameters})
+    adaptation = exp.adaptation.model_copy(
+        update={"parameters": parameters, "precision": precision}
+    )
     env = BatchEnv(
         model_factory(exp),
         len(designs) * n,

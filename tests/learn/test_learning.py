@@ -493,6 +493,25 @@ def test_precision_auto_is_bf16_where_the_hardware_has_it(tiny, tmp_path):
     assert ppo_config(default.training, 8)["algorithm"]["use_mixed_precision"] is False
 
 
+@pytest.mark.parametrize("precision", ["fp32", "bf16", "auto"])
+def test_adaptation_runs_under_its_own_precision(tiny, precision):
+    from legforge.learn.adaptation import Adapter
+    from legforge.learn.ppo import bf16_is_fast
+
+    adaptation = {"updates": 1, "steps_per_env": 4, "num_envs": 4, "precision": precision}
+    _, exp = tiny(training={"type": "naive", "precision": "fp32"}, adaptation=adaptation)
+    assert tiny(training={"type": "naive"})[1].adaptation.precision == "auto"  # the default
+    adapter = Adapter(model_factory(exp), exp.training, exp.adaptation, exp.evaluation.commands)
+    bf16 = precision == "bf16" or (precision == "auto" and bf16_is_fast("cpu"))
+    assert adapter.learner.alg.use_mixed_precision is bf16  # training's fp32 does not apply
+    assert exp.training.precision == "fp32"  # the experiment is left as it was
+    weights = adapter.learner.state()
+    adapted, stats = adapter.adapt(weights, [1.0, 1.0])
+    assert len(stats) == 1 and not torch.equal(
+        adapted["actor"]["mlp.0.weight"], weights["actor"]["mlp.0.weight"]
+    )
+
+
 def test_a_policy_is_scored_under_the_environment_and_gains_it_was_trained_with(tiny, tmp_path):
     from legforge.design.optimization import _setup
 

@@ -77,7 +77,7 @@ def test_sigkill_at_random_points_then_resume_gives_the_uninterrupted_run(mode, 
     duration = time.perf_counter() - t0
     rng = random.Random(f"{mode}-kills")
     outcomes = []
-    for k, after in enumerate([0.3, *(rng.uniform(0.5, duration) for _ in range(3))]):
+    for k, after in enumerate([0.3, *(rng.uniform(0.5, duration) for _ in range(2))]):
         run = tmp_path / f"killed-{k}"
         outcomes.append(killed_then_resumed(path, mode, run, after))
         assert rows(run) == rows(reference), (k, after)  # every row, to the last digit

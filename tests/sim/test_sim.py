@@ -145,6 +145,23 @@ def test_the_striding_generator_moves_stance_feet_back_at_the_commanded_speed():
     np.testing.assert_allclose(env.foot_target.reshape(4, 3)[:, :2], env.stance[0, :, :2])
 
 
+def test_swing_clearance_share_sets_how_high_the_generator_lifts_the_feet():
+    from legforge.config.environment import EnvironmentConfig
+
+    lifts = {}
+    for share in (0.12, 0.2):
+        env = make_env(1, environment=EnvironmentConfig(swing_clearance_share=share))
+        np.testing.assert_allclose(env.clearance, share * (env.geometry.thigh + env.geometry.shank))
+        heights = []
+        for _ in range(60):  # more than a gait cycle at 1.25 Hz
+            env.step(torch.zeros(1, env.num_actions))
+            heights.append(env.foot_target.reshape(4, 3)[:, 2].copy())
+        lifts[share] = np.ptp(np.array(heights), axis=0)  # per leg, m
+    np.testing.assert_allclose(lifts[0.12], 0.12 * 0.7, rtol=1e-3)  # nominal legs: 8.4 cm
+    np.testing.assert_allclose(lifts[0.2], lifts[0.12] * 0.2 / 0.12, rtol=1e-6)
+    assert EnvironmentConfig(preset="stride").swing_clearance_share == 0.12  # every preset's
+
+
 def test_designs_redrawn_at_episode_ends_change_only_the_robots_that_ended():
     """Naive training's redraw: the robots whose episodes end get new designs, with every
     per-robot constant read from their new models; the others keep theirs, mid-episode."""
