@@ -18,5 +18,5 @@ optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
 adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
 evaluation:
   steps: 250
-policy: custom_quadruped-4d
+policy: custom_quadruped-4d-naive
 seed: 0

@@ -20,5 +20,5 @@ evaluation:
     v_x_mps: [0.36, 0.36]   # Vitruvio's forward command
     v_y_mps: [0.0, 0.0]
     w_z_rad_s: [0.0, 0.0]
-policy: anymal_b-flat
+policy: anymal_b-naive
 seed: 0
