@@ -238,13 +238,16 @@ def batched_update(learners: list, rng_states: list | None = None) -> list[dict]
     adam = _Adam(learners, stacks)
     # float64: a learner's step size comes back as it went in (5e-4, not its float32 neighbour)
     lr = torch.tensor([learner.alg.learning_rate for learner in learners], dtype=torch.float64)
+    # each candidate's samples in its mini-batch order, gathered once for all epochs (every
+    # epoch walks the same permutation): a mini-batch is then a slice
     rows = torch.arange(count).unsqueeze(1)
+    shuffled = {k: v[rows, perms] for k, v in stacked.items()}  # (C, S, ...)
     sums = torch.zeros(3, count)
     device = torch.device(alg0.device).type
     for _epoch in range(alg0.num_learning_epochs):
         for i in range(alg0.num_mini_batches):
-            idx = perms[:, i * batch : (i + 1) * batch]
-            mb = {k: v[rows, idx] for k, v in stacked.items()}  # (C, B, ...)
+            # contiguous: the products see the very layout (and so rounding) of a gather
+            mb = {k: v[:, i * batch : (i + 1) * batch].contiguous() for k, v in shuffled.items()}
             # rsl-rl's update samples actions it never uses (stochastic_output=True); the
             # same draws keep every stream where rsl-rl's update would leave it
             _draw(rng_states, count, lambda: torch.randn(batch, actions))

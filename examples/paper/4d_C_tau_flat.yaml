@@ -1,7 +1,7 @@
 # Paper experiment 3: lengths and gears for C_tau on flat
 # Belmonte-Baeza et al. 2022 settings: CMA-ES, 30 generations x 35 designs, U = 5 PPO
 # updates of T = 50 steps on 300 environments, 250 scoring transitions per environment.
-# Expected wall time on the 2-core CI machine: about 3.8 h, measured: 13.0 s
+# Expected wall time on the 2-core CI machine: about 2.3 h, measured: 7.95 s
 # per candidate x 1051 evaluations (`legforge bench optimize`, BENCHMARKS.md).
 # Run: legforge run examples/paper/4d_C_tau_flat.yaml
 robot:
