@@ -19,6 +19,7 @@ import torch
 from legforge.api.registry import get_registry
 from legforge.config.overrides import override
 from legforge.config.schema import CommandRanges, Experiment
+from legforge.learn.adaptation import runs_batched
 from legforge.learn.ppo import resolve_device, resolve_precision
 from legforge.sim.builders import robot_dims
 from legforge.sim.env import BatchEnv
@@ -193,10 +194,7 @@ def bench_optimize(
             override(exp, changes, "--updates/--precisions"), policy, designs
         )
         ran = resolve_precision(v["precision"], resolve_device(exp.training.device))
-        as_run = {
-            "precision_run": ran,
-            "batched_run": ran == "bf16" if v["batched"] == "auto" else v["batched"],
-        }
+        as_run = {"precision_run": ran, "batched_run": runs_batched(v["batched"], ran == "bf16")}
         measured.append({**v, **as_run, **r})
         if progress:
             progress(measured[-1])

@@ -40,6 +40,12 @@ def adapting(training, adaptation):
     return training.model_copy(update={"precision": adaptation.precision})
 
 
+def runs_batched(batched: bool | str, bf16: bool) -> bool:
+    """``adaptation.batched`` resolved: ``auto`` batches where the updates run under bf16 (only
+    there do stacked products beat one learner after another)."""
+    return bf16 if batched == "auto" else bool(batched)
+
+
 def make_learners(
     env: BatchEnv, count: int, weights: dict, training, adaptation, device: str = "cpu"
 ) -> list[Learner]:
@@ -107,8 +113,7 @@ def adapt_together(
     else rsl-rl's ``PPO.update`` one learner after another; ``auto``: batched where the
     updates run under bf16 (only there do stacked products beat one after another)."""
     timing = timing or Timing()
-    if batched == "auto":
-        batched = learners[0].alg.use_mixed_precision
+    batched = runs_batched(batched, learners[0].alg.use_mixed_precision)
     cohort = Cohort(env, learners, seed=seed, batched=batched)
     stats = [[] for _ in learners]
     for _ in range(updates):

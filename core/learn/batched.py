@@ -225,12 +225,16 @@ def batched_update(learners: list, rng_states: list | None = None) -> list[dict]
     alg0 = learners[0].alg
     count = len(learners)
     data = [_flat(learner) for learner in learners]
-    stacked = {k: torch.stack([d[k] for d in data]) for k in data[0]}  # (C, S, ...)
-    size, actions = stacked["actions"].shape[1:]
+    size, actions = data[0]["actions"].shape
     batch = size // alg0.num_mini_batches
     perms = torch.stack(
         _draw(rng_states, count, lambda: torch.randperm(alg0.num_mini_batches * batch))
     )
+    # each candidate's samples in its mini-batch order, gathered once for all epochs (every
+    # epoch walks the same permutation): a mini-batch is then a slice
+    rows = torch.arange(count).unsqueeze(1)
+    shuffled = {k: torch.stack([d[k] for d in data])[rows, perms] for k in data[0]}  # (C, S, ...)
+    del data
     stacks = {
         "actor": Stacked([learner.alg.actor for learner in learners]),
         "critic": Stacked([learner.alg.critic for learner in learners]),
@@ -238,10 +242,6 @@ def batched_update(learners: list, rng_states: list | None = None) -> list[dict]
     adam = _Adam(learners, stacks)
     # float64: a learner's step size comes back as it went in (5e-4, not its float32 neighbour)
     lr = torch.tensor([learner.alg.learning_rate for learner in learners], dtype=torch.float64)
-    # each candidate's samples in its mini-batch order, gathered once for all epochs (every
-    # epoch walks the same permutation): a mini-batch is then a slice
-    rows = torch.arange(count).unsqueeze(1)
-    shuffled = {k: v[rows, perms] for k, v in stacked.items()}  # (C, S, ...)
     sums = torch.zeros(3, count)
     device = torch.device(alg0.device).type
     for _epoch in range(alg0.num_learning_epochs):
