@@ -113,18 +113,22 @@ def compare(
     file: Path = typer.Argument(..., help="Experiment file with a compare: section."),
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
     grid: int = typer.Option(None, help="Grid points per design parameter (compare.grid)."),
+    designs: int = typer.Option(
+        None, help="Designs drawn by Latin hypercube instead of the grid (compare.designs)."
+    ),
     episodes: int = typer.Option(None, help="Episodes per score (compare.episodes)."),
     seeds: int = typer.Option(None, help="Seeds, for intervals per design (compare.seeds)."),
     terrain: str = typer.Option(None, help="NAME[:PRESET], e.g. hills:mid (default: file's)."),
     as_json: bool = typer.Option(False, "--json", help="Print compare.json instead of tables."),
 ):
-    """Meta vs naive (before and after adaptation) on a grid; meta vs specialised."""
+    """Meta vs naive (before and after adaptation) on a grid or drawn designs; meta vs
+    specialised."""
     from legforge.config.overrides import override, with_terrain
     from legforge.design.compare import run_compare
     from legforge.runs.folder import RunFolder
 
     exp = experiment_file(file)
-    options = {"grid": grid, "episodes": episodes, "seeds": seeds}
+    options = {"grid": grid, "designs": designs, "episodes": episodes, "seeds": seeds}
     given = {k: v for k, v in options.items() if v is not None}
     try:
         if given:

@@ -81,6 +81,12 @@ class EnvironmentConfig(Section):
         description="The generator's swing height as a share of the leg (thigh + shank): "
         "0.12 lifts the nominal 0.7 m leg's feet 8.4 cm.",
     )
+    terrain_scan: bool = Field(
+        False,
+        description="Add a terrain scan to the observation: the ground under a 7 x 5 grid "
+        "of points 0.2 m apart around the base, turned with its heading, so the policy sees "
+        "a step before its feet reach it (the height scan around each foot sees 10 cm).",
+    )
 
     @model_validator(mode="before")
     @classmethod

@@ -137,6 +137,7 @@ class CompareConfig(Section):
         description="Specialised policies (each trained on its experiment's nominal design).",
     )
     grid: int = Field(5, ge=2, description="Grid points per design parameter (2-D spaces).")
+    designs: int | None = Field(None, ge=2, description="Latin hypercube designs, not the grid.")
     episodes: int = Field(50, ge=1, description="Episodes per evaluation (one per simulation).")
     seconds: float = Field(20.0, gt=0, description="Episode length, s.")
     seeds: int = Field(

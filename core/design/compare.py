@@ -1,6 +1,7 @@
 """``legforge compare``: the paper's comparison of meta, naive and specialised policies.
 
-On a grid over the 2-D design space: naive and meta policies, each before and after
+On a grid over a 2-D design space, or on designs drawn by Latin hypercube over a space of
+any dimension (``compare.designs``): naive and meta policies, each before and after
 the same adaptation, scored on the same seeds (each seed its own commands, terrain and
 resets); per design each figure's mean over seeds with a 95% interval, the adaptation's
 gain, and which policy is better after adaptation beyond the interval of their paired
@@ -95,6 +96,23 @@ def verdict(diff: dict, key: str = "mean_reward") -> str:
     return "meta" if diff[key] > h else "naive" if diff[key] < -h else "tie"
 
 
+def compared_designs(dims, cfg, seed: int) -> tuple[list | None, list[np.ndarray]]:
+    """The grid's axes and designs (2-D spaces), or ``cfg.designs`` designs drawn by Latin
+    hypercube (seeded by the experiment's seed; no axes)."""
+    if cfg.designs is not None:
+        unit = stats.qmc.LatinHypercube(d=len(dims), seed=seed).random(cfg.designs)
+        low, high = np.array([d.low for d in dims]), np.array([d.high for d in dims])
+        return None, list(low + unit * (high - low))
+    if len(dims) != 2:
+        raise UserError(
+            f"compare: the grid covers 2-D design spaces; this one has {len(dims)} "
+            f"parameters ({', '.join(d.name for d in dims)}): give compare.designs (or "
+            "--designs N) to score N designs drawn by Latin hypercube."
+        )
+    axes = [np.linspace(d.low, d.high, cfg.grid) for d in dims]
+    return axes, [np.array(p) for p in itertools.product(*axes)]
+
+
 def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
     """Meta and naive over the grid, each before and after the same adaptation, on
     ``compare.seeds`` seeds (each its own commands, terrain and resets, shared by every
@@ -124,11 +142,8 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
     seeds = [exp.seed + s for s in range(cfg.seeds)]
     scorers = [_scorer(exp, cfg, seed, ranges[0]) for seed in seeds]
     factory = scorers[0][0]
-    if len(factory.dims) != 2:
-        raise UserError("compare: the grid comparison needs a 2-D design space.")
+    axes, designs = compared_designs(factory.dims, cfg, exp.seed)
     specialised = [load_policy(name) for name in cfg.specialised]
-    axes = [np.linspace(d.low, d.high, cfg.grid) for d in factory.dims]
-    designs = [np.array(p) for p in itertools.product(*axes)]
     labels = ("naive", "naive_adapted", "meta", "meta_adapted")
     scores = [{k: [] for k in labels} for _ in designs]
     spec_scores = [{"specialised": [], "meta_adapted": []} for _ in specialised]
@@ -204,11 +219,16 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
 
 
 def plot_compare(result: dict, axes, path: Path) -> None:
+    """Mean reward over the grid, four panels; for drawn designs (``axes`` None) each
+    design's reward, before and after adaptation, as bars."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    if axes is None:
+        _plot_designs(result, path, plt)
+        return
     n = len(axes[0])
     panels = [
         ("naive", "naive"),
@@ -238,5 +258,22 @@ def plot_compare(result: dict, axes, path: Path) -> None:
         for s in result["specialised"]:
             a.plot(*s["design"], "r*", ms=10)
     fig.colorbar(im, ax=ax, shrink=0.8)
+    atomic_write_bytes(path, lambda f: fig.savefig(f, format="png", dpi=90))
+    plt.close(fig)
+
+
+def _plot_designs(result: dict, path: Path, plt) -> None:
+    rows = result["grid"]
+    x = np.arange(len(rows))
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.6 * len(rows)), 3.6), constrained_layout=True)
+    bars = (("naive", -0.3), ("naive_adapted", -0.1), ("meta", 0.1), ("meta_adapted", 0.3))
+    for key, shift in bars:
+        values = [r[key]["mean_reward"] for r in rows]
+        errors = [r[key]["ci95"]["mean_reward"] or 0.0 for r in rows]
+        ax.bar(x + shift, values, 0.2, yerr=errors, label=key.replace("_", ", "))
+    ax.set_xticks(x, [str(i) for i in x])
+    ax.set_xlabel("design (compare.json's grid, in order)")
+    ax.set_ylabel("mean reward per step")
+    ax.legend(ncols=4, fontsize="small")
     atomic_write_bytes(path, lambda f: fig.savefig(f, format="png", dpi=90))
     plt.close(fig)

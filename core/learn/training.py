@@ -27,6 +27,7 @@ from legforge.learn.rollout import Stats
 from legforge.runs.folder import RunFolder
 from legforge.sim.builders import model_factory, training_terrains
 from legforge.sim.env import BatchEnv
+from legforge.sim.observations import TERRAIN_SCAN_SIZE
 
 CURRICULUM_LEVELS = 10
 
@@ -137,7 +138,9 @@ class TrainingRun:
 
     def _initialise(self, policy: str) -> None:
         """Start from another policy's actor and critic (a fresh optimiser)."""
-        payload = fit_design_inputs(load_checkpoint(policy), [d.name for d in self.factory.dims])
+        scan = TERRAIN_SCAN_SIZE if self.exp.environment.terrain_scan else 0
+        names = [d.name for d in self.factory.dims]
+        payload = fit_inputs(load_checkpoint(policy), names, scan)
         try:
             self.learner.load(payload, optimizer=False)
         except RuntimeError as exc:
@@ -170,34 +173,45 @@ class TrainingRun:
         self.learner.refresh_obs()
 
 
-def fit_design_inputs(payload: dict, names: list[str]) -> dict:
-    """``payload``'s networks with inputs for the design ``names`` (the observation's end).
+def fit_inputs(payload: dict, names: list[str], scan: int) -> dict:
+    """``payload``'s networks with the inputs of a run whose observation ends with a
+    terrain scan of ``scan`` values (0: none) and the design ``names``.
 
     A policy trained over other design dimensions (a 2-D length policy starting a 4-D run
-    of lengths and gears) keeps its weights for the dimensions both spaces share; a new
-    dimension's input starts with zero weights, so the start policy acts as before, and its
-    normaliser as for a design uniform on [-1, 1]. Payloads whose design space already
-    matches come back as they are.
+    of lengths and gears) or without the terrain scan keeps its weights for the inputs both
+    observations share; a new input starts with zero weights, so the start policy acts as
+    before, and its normaliser as for a design uniform on [-1, 1] (a scan: mean 0,
+    variance 1); an input the run lacks is dropped. Payloads that already fit come back as
+    they are.
     """
-    source = [d["name"] for d in payload.get("design_space", [])]
-    if source == names or not source:
+    # a payload that names no design space (an older legforge's) has this run's
+    source = [d["name"] for d in payload.get("design_space", [])] or names
+    environment = payload.get("experiment", {}).get("environment") or {}
+    source_scan = TERRAIN_SCAN_SIZE if environment.get("terrain_scan") else 0
+    if source == names and source_scan == scan:
         return payload
+    base = payload["actor"]["mlp.0.weight"].shape[1] - len(source) - source_scan
+    # per input of the run: the payload's input it takes over (None: a new input), and the
+    # normaliser statistics a new input starts from
+    columns: list[int | None] = list(range(base))
+    columns += list(range(base, base + scan)) if scan == source_scan else [None] * scan
+    columns += [base + source_scan + source.index(n) if n in source else None for n in names]
+    fresh = {"_mean": 0.0, "_var": 1.0, "_std": 1.0}
+    uniform = {"_mean": 0.0, "_var": 1 / 3, "_std": 3**-0.5}
     out = dict(payload)
     for part in ("actor", "critic"):
         state = dict(payload[part])
-        width = state["mlp.0.weight"].shape[1]
-        base = width - len(source)
         for key, value in state.items():
-            if key == "mlp.0.weight" or key.startswith("obs_normalizer._"):
-                new = torch.zeros(*value.shape[:-1], base + len(names), dtype=value.dtype)
-                if key != "mlp.0.weight":  # mean 0, variance 1/3: uniform on [-1, 1]
-                    uniform = {"_mean": 0.0, "_var": 1 / 3, "_std": 3**-0.5}
-                    new[..., base:] = uniform[key.removeprefix("obs_normalizer.")]
-                new[..., :base] = value[..., :base]
-                for j, name in enumerate(names):
-                    if name in source:
-                        new[..., base + j] = value[..., base + source.index(name)]
-                state[key] = new
+            if key != "mlp.0.weight" and not key.startswith("obs_normalizer._"):
+                continue
+            new = torch.zeros(*value.shape[:-1], len(columns), dtype=value.dtype)
+            stat = key.removeprefix("obs_normalizer.")
+            for j, i in enumerate(columns):
+                if i is not None:
+                    new[..., j] = value[..., i]
+                elif key != "mlp.0.weight":
+                    new[..., j] = (fresh if j < base + scan else uniform)[stat]
+            state[key] = new
         out[part] = state
     return out
 

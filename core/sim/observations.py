@@ -4,7 +4,8 @@ Layout, per environment: command (3), base linear and angular velocity (3 + 3), 
 in the base frame (3), joint positions relative to the stance and scaled speeds
 (joints + joints), each leg's phase (sin, cos) and frequency offset (3 x legs), the last
 two actions, foot and other-body contacts, a height scan around each foot (9 x legs),
-the design scaled to [-1, 1].
+with ``environment.terrain_scan`` a terrain scan around the base (35), the design scaled
+to [-1, 1].
 """
 
 from __future__ import annotations
@@ -29,9 +30,30 @@ def height_scan(env, feet: np.ndarray) -> np.ndarray:
     return np.clip(scan, -1.0, 1.0)
 
 
+# terrain scan: a 7 x 5 grid, 0.2 m apart, centred on the base and turned with its
+# heading (legged_gym's scan, coarser; our choice)
+_GX, _GY = np.meshgrid(np.linspace(-0.6, 0.6, 7), np.linspace(-0.4, 0.4, 5), indexing="ij")
+GRID_XY = np.stack([_GX.ravel(), _GY.ravel()], 1)
+TERRAIN_SCAN_SIZE = len(GRID_XY)
+
+
+def terrain_scan(env) -> np.ndarray:
+    """The base's height above the ground under each grid point less its standing height,
+    ``(n, 35)``, clipped to 1 m: 0 everywhere on flat ground at the standing height."""
+    qpos = env.qpos
+    w, x, y, z = qpos[:, 3:7].T
+    yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+    gx, gy = GRID_XY[:, 0], GRID_XY[:, 1]
+    points = np.stack([qpos[:, :1] + c * gx - s * gy, qpos[:, 1:2] + s * gx + c * gy], -1)
+    ground = env.ground.height_at(points) if env.ground is not None else 0.0
+    return np.clip(qpos[:, 2:3] - ground - env.standing_height[:, None], -1.0, 1.0)
+
+
 def observe(env, state: dict) -> np.ndarray:
     """The observation ``(num_envs, dims)``, float32."""
     n = env.num_envs
+    scan = [terrain_scan(env)] if env.environment.terrain_scan else []
     return np.concatenate(
         [
             env.commands.cmd,
@@ -47,6 +69,7 @@ def observe(env, state: dict) -> np.ndarray:
             state["foot_contact"],
             state["other_contact"],
             height_scan(env, state["feet"]),
+            *scan,
             env.design_unit,
         ],
         axis=1,
@@ -72,8 +95,16 @@ def layout(env) -> list[dict]:
         ("foot_contact", len(legs), "1 where the foot touches the ground"),
         ("body_contact", len(others), f"1 where touching: {', '.join(others)}"),
         ("height_scan", 9 * len(legs), "foot sole height above ground at 9 points per foot, m"),
+        (
+            "terrain_scan",
+            TERRAIN_SCAN_SIZE,
+            "base height above the ground less the standing "
+            "height, m, on a 7 x 5 grid 0.2 m apart in the heading frame, x-major",
+        ),
         ("design", len(env.factory.dims), "the design scaled to [-1, 1] per parameter"),
     ]
+    if not env.environment.terrain_scan:
+        parts = [p for p in parts if p[0] != "terrain_scan"]
     out, start = [], 0
     for name, size, meaning in parts:
         out.append({"name": name, "start": start, "size": size, "meaning": meaning})

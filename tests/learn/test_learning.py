@@ -13,7 +13,7 @@ from legforge.learn.adaptation import Adapter, adapt_together, evaluate_policy
 from legforge.learn.checkpoints import SHIPPED_DIR, load_checkpoint
 from legforge.learn.policy import load_policy
 from legforge.learn.ppo import Learner
-from legforge.learn.training import TrainingRun, open_run, train
+from legforge.learn.training import TrainingRun, fit_inputs, open_run, train
 from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
@@ -219,6 +219,26 @@ def test_evaluate_cli_json_and_bad_checkpoints(tiny, tmp_path):
     assert r.returncode == 2 and "trained for robot 'custom_quadruped'" in r.stderr
 
 
+def test_compare_draws_designs_by_latin_hypercube_in_any_dimension():
+    from types import SimpleNamespace
+
+    from legforge.config.schema import CompareConfig
+    from legforge.design.compare import compared_designs
+
+    dims = [SimpleNamespace(name=f"p{i}", low=0.5 * i, high=0.5 * i + 1.0) for i in range(4)]
+    with pytest.raises(UserError, match="compare.designs"):
+        compared_designs(dims, CompareConfig(), seed=0)
+    axes, designs = compared_designs(dims, CompareConfig(designs=8), seed=0)
+    assert axes is None and len(designs) == 8
+    for i, d in enumerate(dims):  # one design in each eighth of every parameter's range
+        unit = (np.array([x[i] for x in designs]) - d.low) / (d.high - d.low)
+        assert sorted((unit * 8).astype(int)) == list(range(8))
+    again = compared_designs(dims, CompareConfig(designs=8), seed=0)[1]
+    assert all(np.array_equal(a, b) for a, b in zip(designs, again, strict=True))
+    axes, grid = compared_designs(dims[:2], CompareConfig(grid=3), seed=0)
+    assert len(grid) == 9 and np.allclose(axes[0], [0.0, 0.5, 1.0])
+
+
 def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
     runs = {}
     for mode in ("naive", "meta", "specialised"):
@@ -275,6 +295,12 @@ def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
     r = run_cli("compare", path, "--out", tmp_path / "bad", "--seeds", "0")
     assert r.returncode == 2 and "--seeds 0" in r.stderr and "compare.seeds" in r.stderr
     assert (out / "compare.png").stat().st_size > 1000
+    drawn = tmp_path / "drawn"
+    r = run_cli("compare", path, "--out", drawn, "--designs", "3", "--json")
+    assert r.returncode == 0, r.stderr
+    rows = json.loads(r.stdout)["grid"]
+    assert len(rows) == 3 and (drawn / "compare.png").stat().st_size > 1000
+    assert len({tuple(row["design"]) for row in rows}) == 3
     gif = tmp_path / "clip.gif"
     r = run_cli(
         "render",
@@ -331,7 +357,7 @@ def test_shipped_policy_loads_by_name():
 )
 def test_every_policy_an_example_names_ships_and_fits_it(path):
     """An example's policies are shipped; those it scores with are for its robot and design
-    (a training's start policy may be another's: fit_design_inputs, the anymal_b run)."""
+    (a training's start policy may be another's: fit_inputs, the anymal_b run)."""
     data = yaml.safe_load(path.read_text())
     compare = data.get("compare") or {}
     scored = [data.get("policy"), compare.get("meta"), compare.get("naive")]
@@ -382,6 +408,19 @@ def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
             var[base] == pytest.approx(1 / 3)
             and var[base + 2] == first[part]["obs_normalizer._var"][0, base]
         )
+
+    # a policy without the terrain scan starts a run with it: the scan's 35 inputs (before
+    # the design's) start at zero, every other input keeps its weight
+    _, scanned = tiny(environment={"terrain_scan": True}, training={"init_policy": str(run_dir)})
+    trainer = TrainingRun(with_algorithm(scanned, "specialised"), tmp_path / "scanned")
+    for part, net in (("actor", trainer.learner.alg.actor), ("critic", trainer.learner.alg.critic)):
+        w0, w = first[part]["mlp.0.weight"], net.state_dict()["mlp.0.weight"]
+        base = w0.shape[1] - 2
+        assert w.shape[1] == w0.shape[1] + 35
+        assert torch.equal(w[:, :base], w0[:, :base]) and torch.equal(w[:, -2:], w0[:, -2:])
+        assert not w[:, base : base + 35].any()
+    back = fit_inputs(trainer.payload(), [d.name for d in trainer.factory.dims], 0)
+    assert torch.equal(back["actor"]["mlp.0.weight"], first["actor"]["mlp.0.weight"])
 
 
 def test_resume_keeps_each_robots_curriculum_row(tiny, tmp_path):

@@ -162,6 +162,38 @@ def test_swing_clearance_share_sets_how_high_the_generator_lifts_the_feet():
     assert EnvironmentConfig(preset="stride").swing_clearance_share == 0.12  # every preset's
 
 
+def test_the_terrain_scan_turns_with_the_heading_and_reads_the_ground():
+    """``terrain_scan`` adds 35 values before the design: the base height over the ground
+    less the standing height under a grid turned with the base's yaw (x-major order)."""
+    from types import SimpleNamespace
+
+    from legforge.config.environment import EnvironmentConfig
+    from legforge.sim import observations
+
+    plain = make_env(2)
+    env = make_env(2, environment=EnvironmentConfig(terrain_scan=True))
+    parts = {p["name"]: p for p in observations.layout(env)}
+    assert "terrain_scan" not in {p["name"] for p in observations.layout(plain)}
+    scan = parts["terrain_scan"]
+    assert scan["size"] == 35 and parts["design"]["start"] == scan["start"] + 35
+    obs = env.get_observations()["policy"].numpy()
+    assert obs.shape[1] == plain.get_observations()["policy"].shape[1] + 35
+    values = obs[:, scan["start"] : scan["start"] + 35]
+    base_over = env.qpos[:, 2] - env.standing_height  # flat ground: the same everywhere
+    np.testing.assert_allclose(values, np.repeat(base_over[:, None], 35, 1), atol=1e-6)
+
+    # a ground sloping up along world x, the base at the origin turned 90 degrees: the grid
+    # point 0.6 m ahead lies on world y (height 0), the one 0.4 m to the left at x = -0.4
+    yaw = np.pi / 2
+    qpos = np.array([[0.0, 0.0, 1.0, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]])
+    ground = SimpleNamespace(height_at=lambda xy: 0.5 * xy[..., 0])
+    fake = SimpleNamespace(qpos=qpos, ground=ground, standing_height=np.array([0.5]))
+    got = observations.terrain_scan(fake).reshape(7, 5)  # x from -0.6, y from -0.4
+    np.testing.assert_allclose(got[6, 2], 0.5, atol=1e-12)  # ahead: ground 0
+    np.testing.assert_allclose(got[3, 4], 0.5 + 0.2, atol=1e-12)  # left: ground -0.2
+    np.testing.assert_allclose(got[3, 0], 0.5 - 0.2, atol=1e-12)  # right: ground +0.2
+
+
 def test_designs_redrawn_at_episode_ends_change_only_the_robots_that_ended():
     """Naive training's redraw: the robots whose episodes end get new designs, with every
     per-robot constant read from their new models; the others keep theirs, mid-episode."""
