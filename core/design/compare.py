@@ -121,7 +121,8 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
     if not cfg.meta or not cfg.naive:
         raise UserError("compare: give compare.meta and compare.naive (policy names or paths).")
     meta, naive = load_policy(cfg.meta), load_policy(cfg.naive)
-    for pol in (meta, naive):
+    specialised = [load_policy(name) for name in cfg.specialised]
+    for pol in (meta, naive, *specialised):
         if pol.experiment.robot.type != exp.robot.type:
             raise UserError(f"compare: {pol.path} is a policy for {pol.experiment.robot.type}.")
         if pol.experiment.environment != exp.environment:
@@ -143,7 +144,6 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
     scorers = [_scorer(exp, cfg, seed, ranges[0]) for seed in seeds]
     factory = scorers[0][0]
     axes, designs = compared_designs(factory.dims, cfg, exp.seed)
-    specialised = [load_policy(name) for name in cfg.specialised]
     labels = ("naive", "naive_adapted", "meta", "meta_adapted")
     scores = [{k: [] for k in labels} for _ in designs]
     spec_scores = [{"specialised": [], "meta_adapted": []} for _ in specialised]

@@ -245,17 +245,16 @@ def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
         path, exp = tiny(training={**TINY["training"], "iterations": 1})
         runs[mode], _ = open_run(with_algorithm(exp, mode), path, tmp_path / mode, None)
         train(with_algorithm(exp, mode), runs[mode])
-    path, exp = tiny(
-        adaptation={"updates": 1, "steps_per_env": 8, "num_envs": 12},
-        compare={
-            "meta": str(runs["meta"]),
-            "naive": str(runs["naive"]),
-            "specialised": [str(runs["specialised"])],
-            "grid": 3,
-            "episodes": 3,
-            "seconds": 0.3,
-        },
-    )
+    compare = {
+        "meta": str(runs["meta"]),
+        "naive": str(runs["naive"]),
+        "specialised": [str(runs["specialised"])],
+        "grid": 3,
+        "episodes": 3,
+        "seconds": 0.3,
+    }
+    adaptation = {"updates": 1, "steps_per_env": 8, "num_envs": 12}
+    path, exp = tiny(adaptation=adaptation, compare=compare)
     out = tmp_path / "cmp"
     r = run_cli("compare", path, "--out", out, "--grid", "2", "--seeds", "2", "--json")
     assert r.returncode == 0, r.stderr
@@ -301,6 +300,13 @@ def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
     rows = json.loads(r.stdout)["grid"]
     assert len(rows) == 3 and (drawn / "compare.png").stat().st_size > 1000
     assert len({tuple(row["design"]) for row in rows}) == 3
+    # a specialised policy of another environment is refused, as meta and naive would be
+    sharp_path, sharp = tiny(environment={"preset": "sharp"}, training={"iterations": 1})
+    other, _ = open_run(with_algorithm(sharp, "specialised"), sharp_path, tmp_path / "sharp", None)
+    train(with_algorithm(sharp, "specialised"), other)
+    path, _ = tiny(adaptation=adaptation, compare={**compare, "specialised": [str(other)]})
+    r = run_cli("compare", path, "--out", tmp_path / "mixed", "--grid", "2")
+    assert r.returncode == 2 and "trained under environment" in r.stderr, r.stderr
     gif = tmp_path / "clip.gif"
     r = run_cli(
         "render",
