@@ -1,5 +1,5 @@
-# The shipped custom_quadruped-4d meta-policy (trained with locked abduction joints; since
-# 2026-12-14 the 4-D examples name custom_quadruped-4d-naive instead): first-order MAML (M = 5) over the 4-D space
+# The custom_quadruped-4d meta-policy shipped until 2026-12-14 (trained with locked
+# abduction joints; replaced by examples/train_reptile_4d.yaml's): first-order MAML (M = 5) over the 4-D space
 # of thigh and shank scale [0.6, 1.4] and hip and knee gear ratio, on flat ground, started
 # from the naive 2-D policy custom_quadruped-2d-naive-paper (its design inputs for the two lengths
 # keep their weights, the two gear inputs start at zero). Hours on 2 cores:

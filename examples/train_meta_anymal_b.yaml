@@ -1,5 +1,5 @@
 # The shipped anymal_b-flat meta-policy (trained with locked abduction joints; since 2026-12-14
-# the Vitruvio comparison, examples/paper/anymal_b_*, names anymal_b-naive instead):
+# the Vitruvio comparison, examples/paper/anymal_b_*, names anymal_b, Reptile after the fix):
 # first-order MAML (M = 5) over ANYmal B's thigh and shank scale in [0.6, 1.4] on flat ground,
 # fine-tuned from custom_quadruped-2d-flat (ANYmal B's legs, 0.25 m and 0.31 m, lie inside
 # that policy's range of 0.21-0.49 m; both robots have 12 joints, so the networks fit).

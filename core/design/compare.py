@@ -267,13 +267,15 @@ def _plot_designs(result: dict, path: Path, plt) -> None:
     x = np.arange(len(rows))
     fig, ax = plt.subplots(figsize=(max(6.0, 0.6 * len(rows)), 3.6), constrained_layout=True)
     bars = (("naive", -0.3), ("naive_adapted", -0.1), ("meta", 0.1), ("meta_adapted", 0.3))
+    values = {k: np.array([r[k]["mean_reward"] for r in rows]) for k, _ in bars}
     for key, shift in bars:
-        values = [r[key]["mean_reward"] for r in rows]
         errors = [r[key]["ci95"]["mean_reward"] or 0.0 for r in rows]
-        ax.bar(x + shift, values, 0.2, yerr=errors, label=key.replace("_", ", "))
+        ax.bar(x + shift, values[key], 0.2, yerr=errors, label=key.replace("_", ", "))
+    lo, hi = min(v.min() for v in values.values()), max(v.max() for v in values.values())
+    ax.set_ylim(lo - 0.1 * (hi - lo) - 0.02, hi + 0.1 * (hi - lo) + 0.02)
     ax.set_xticks(x, [str(i) for i in x])
     ax.set_xlabel("design (compare.json's grid, in order)")
-    ax.set_ylabel("mean reward per step")
-    ax.legend(ncols=4, fontsize="small")
+    ax.set_ylabel("mean reward per step (+- 95% interval)")
+    fig.legend(loc="outside upper center", ncols=4, fontsize="small")
     atomic_write_bytes(path, lambda f: fig.savefig(f, format="png", dpi=90))
     plt.close(fig)

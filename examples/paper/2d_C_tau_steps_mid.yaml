@@ -16,5 +16,7 @@ optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
 adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
 evaluation:
   steps: 250
-policy: custom_quadruped-2d
+# the naive policy: on mid steps it scores designs at least as well as the meta-policy
+# (ahead by the mean at 8 of 9 designs; MODELS.md, "A 3 x 3 grid on mid steps")
+policy: custom_quadruped-2d-naive
 seed: 0

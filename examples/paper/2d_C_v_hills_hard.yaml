@@ -16,5 +16,7 @@ optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
 adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
 evaluation:
   steps: 250
+# the meta-policy: at equal samples it scores designs better than the naive one on flat
+# ground and hills (MODELS.md, examples/compare_2d.yaml)
 policy: custom_quadruped-2d
 seed: 0

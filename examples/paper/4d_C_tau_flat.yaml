@@ -17,5 +17,7 @@ optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
 adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
 evaluation:
   steps: 250
-policy: custom_quadruped-4d-naive
+# the meta-policy: at equal samples it scores designs better than the naive one on flat
+# ground (MODELS.md, examples/compare_4d.yaml)
+policy: custom_quadruped-4d
 seed: 0

@@ -20,5 +20,7 @@ evaluation:
     v_x_mps: [0.36, 0.36]   # Vitruvio's forward command
     v_y_mps: [0.0, 0.0]
     w_z_rad_s: [0.0, 0.0]
-policy: anymal_b-naive
+# the meta-policy: at equal samples it scores designs better than the naive one on flat
+# ground (MODELS.md, examples/compare_anymal_b.yaml)
+policy: anymal_b
 seed: 0

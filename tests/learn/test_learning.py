@@ -352,9 +352,7 @@ def test_shipped_policy_loads_by_name():
     out = json.loads(r.stdout)
     assert out["policy"].endswith("custom_quadruped-2d-flat.pt") and out["episodes"] == 2
     r = run_cli("evaluate", "--policy", "custom_quadruped-2d-flt")
-    shipped = (
-        "shipped: anymal_b-flat, anymal_b-naive, custom_quadruped-2d, custom_quadruped-2d-flat"
-    )
+    shipped = "shipped: anymal_b, anymal_b-flat, anymal_b-naive, custom_quadruped-2d, "
     assert r.returncode == 2 and shipped in r.stderr
 
 

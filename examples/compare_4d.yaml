@@ -1,0 +1,26 @@
+# Meta against naive at equal samples in the 4-D space (issue 16): the Reptile meta-policy
+# custom_quadruped-4d and the naive policy custom_quadruped-4d-naive (both went on from the
+# naive 4-D run's update 300 with about equal samples, 7.5M and 7.68M) on 16 designs drawn
+# by Latin hypercube over lengths and gears (a 5-point grid would be 625 designs), each
+# before and after the same 5 adaptation updates, on 2 seeds of 32 episodes of 20 s; flat
+# ground. About 14 minutes on 2 cores:
+#   legforge compare examples/compare_4d.yaml
+robot:
+  type: custom_quadruped
+  kp_nm_rad: 300
+  kd_nms_rad: 6
+  design:
+    - type: thigh_length_scale
+    - type: shank_length_scale
+    - type: hip_gear_ratio
+    - type: knee_gear_ratio
+terrain: {type: flat}
+objective: {type: C_v}
+environment: {preset: stride}
+compare:
+  meta: custom_quadruped-4d
+  naive: custom_quadruped-4d-naive
+  designs: 16
+  episodes: 32
+  seeds: 2
+seed: 0

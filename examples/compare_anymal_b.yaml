@@ -1,0 +1,23 @@
+# Meta against naive at equal samples for ANYmal B (issue 16): the Reptile meta-policy
+# anymal_b and the naive policy anymal_b-naive (both went on from the naive run's update
+# 210 with about equal samples, 6.0M and 6.14M) over a 3 x 3 grid of thigh and shank scale,
+# each before and after the same 5 adaptation updates, on 2 seeds of 32 episodes of 20 s;
+# flat ground. About 8 minutes on 2 cores:
+#   legforge compare examples/compare_anymal_b.yaml
+robot:
+  type: anymal_b
+  kp_nm_rad: 300
+  kd_nms_rad: 6
+  design:
+    - type: thigh_length_scale
+    - type: shank_length_scale
+terrain: {type: flat}
+objective: {type: C_v}
+environment: {preset: stride}
+compare:
+  meta: anymal_b
+  naive: anymal_b-naive
+  grid: 3
+  episodes: 32
+  seeds: 2
+seed: 0
