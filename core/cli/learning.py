@@ -119,10 +119,13 @@ def compare(
     episodes: int = typer.Option(None, help="Episodes per score (compare.episodes)."),
     seeds: int = typer.Option(None, help="Seeds, for intervals per design (compare.seeds)."),
     terrain: str = typer.Option(None, help="NAME[:PRESET], e.g. hills:mid (default: file's)."),
+    resume: Path = typer.Option(
+        None, help="A compare folder: keep the seeds its compare.json holds, score the rest."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print compare.json instead of tables."),
 ):
     """Meta vs naive (before and after adaptation) on a grid or drawn designs; meta vs
-    specialised."""
+    specialised. compare.json is written after every seed."""
     from legforge.config.overrides import override, with_terrain
     from legforge.design.compare import run_compare
     from legforge.runs.folder import RunFolder
@@ -137,7 +140,9 @@ def compare(
         exp = with_terrain(exp, terrain)
     except UserError as exc:
         fail(exc)
-    out = RunFolder.named(exp.output, file, "compare", out).path
+    if resume is not None and out is not None and out != resume:
+        fail(UserError(f"compare: --out {out} and --resume {resume} name two folders; give one."))
+    out = resume or RunFolder.named(exp.output, file, "compare", out).path
 
     def design(values) -> str:
         return "(" + ", ".join(f"{v:.2f}" for v in values) + ")"
@@ -159,7 +164,7 @@ def compare(
         )
 
     try:
-        result = run_compare(exp, out, progress=show)
+        result = run_compare(exp, out, progress=show, resume=resume is not None)
     except UserError as exc:
         fail(exc)
     if as_json:

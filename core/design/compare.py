@@ -11,6 +11,7 @@ specialised one. A table, ``compare.json`` and ``compare.png`` in the run folder
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import json
 from pathlib import Path
@@ -28,8 +29,7 @@ from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
 
-def _scorer(exp: Experiment, cfg, seed, observed: dict):
-    factory = model_factory(exp, observed=observed)
+def _scorer(exp: Experiment, cfg, seed, factory):
     env = BatchEnv(
         factory,
         cfg.episodes,
@@ -52,7 +52,7 @@ def _scorer(exp: Experiment, cfg, seed, observed: dict):
         learner.load(weights, optimizer=False)
         return evaluate_policy(learner, env, design, max_steps=env.max_episode_length, seed=seed)
 
-    return factory, score, adapter
+    return score, adapter
 
 
 METRICS = (
@@ -113,10 +113,14 @@ def compared_designs(dims, cfg, seed: int) -> tuple[list | None, list[np.ndarray
     return axes, [np.array(p) for p in itertools.product(*axes)]
 
 
-def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
+def run_compare(exp: Experiment, out_dir: Path, progress=None, resume: bool = False) -> dict:
     """Meta and naive over the grid, each before and after the same adaptation, on
     ``compare.seeds`` seeds (each its own commands, terrain and resets, shared by every
-    policy and design), and the adapted meta-policy against each specialised one."""
+    policy and design), and the adapted meta-policy against each specialised one.
+
+    ``compare.json`` is written after every seed; with ``resume`` the seeds it holds are
+    kept (when it was made with the same policies, designs and protocol) and only the
+    others are scored."""
     cfg = exp.compare
     if not cfg.meta or not cfg.naive:
         raise UserError("compare: give compare.meta and compare.naive (policy names or paths).")
@@ -141,29 +145,114 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
             f"({ranges[0]} and {ranges[1]}); compare policies of one design space."
         )
     seeds = [exp.seed + s for s in range(cfg.seeds)]
-    scorers = [_scorer(exp, cfg, seed, ranges[0]) for seed in seeds]
-    factory = scorers[0][0]
+    factory = model_factory(exp, observed=ranges[0])
     axes, designs = compared_designs(factory.dims, cfg, exp.seed)
+    settings = protocol(exp, meta, naive, specialised, designs)
     labels = ("naive", "naive_adapted", "meta", "meta_adapted")
     scores = [{k: [] for k in labels} for _ in designs]
     spec_scores = [{"specialised": [], "meta_adapted": []} for _ in specialised]
-    done, total = 0, len(seeds) * (len(designs) + len(specialised))
-    for seed, (_, score, adapter) in zip(seeds, scorers, strict=True):
+    path = out_dir / "compare.json"
+    done = kept_seeds(path, settings, seeds, scores, spec_scores) if resume else []
+    if not resume and path.exists():
+        raise UserError(
+            f"{out_dir} already holds a comparison (compare.json); use --resume {out_dir} to "
+            "score only the seeds it lacks, or another --out."
+        )
+    out_dir.mkdir(parents=True, exist_ok=True)
+    step, total = (
+        len(done) * (len(designs) + len(specialised)),
+        len(seeds) * (len(designs) + len(specialised)),
+    )
+
+    def report() -> dict:
+        rows = summary(designs, scores, specialised, spec_scores)
+        return {
+            "names": [d.name for d in factory.dims],
+            "seeds": list(done),
+            **rows,
+            "complete": len(done) == len(seeds),
+            **protocol_summary(exp, settings),
+        }
+
+    for seed in seeds:
+        if seed in done:
+            continue
+        score, adapter = _scorer(exp, cfg, seed, factory)
         for design, per in zip(designs, scores, strict=True):
             for label, pol in (("naive", naive), ("meta", meta)):
                 per[label].append(score(pol.weights, design))
                 adapted, _ = adapter.adapt(pol.weights, design)
                 per[f"{label}_adapted"].append(score(adapted, design))
-            done += 1
+            step += 1
             if progress:
-                progress(done, total, seed, {"design": design.tolist(), **per})
+                progress(step, total, seed, {"design": design.tolist(), **per})
         for pol, per in zip(specialised, spec_scores, strict=True):
             design = np.array([d["nominal"] for d in pol.payload["design_space"]])
             adapted, _ = adapter.adapt(meta.weights, design)
             per["specialised"].append(score(pol.weights, design))
             per["meta_adapted"].append(score(adapted, design))
-            done += 1
+            step += 1
+        done.append(seed)
+        text = json.dumps(report(), indent=2).encode()
+        atomic_write_bytes(path, lambda f, text=text: f.write(text))
+    result = report()
+    plot_compare(result, axes, out_dir / "compare.png")
+    return result
+
+
+def protocol(exp: Experiment, meta, naive, specialised, designs) -> dict:
+    """What a comparison's scores depend on: the policies (by content), the designs, the
+    robot, terrain, environment, commands, episodes and adaptation."""
+
+    def policy(pol) -> dict:
+        return {"path": pol.path, "sha256": hashlib.sha256(Path(pol.path).read_bytes()).hexdigest()}
+
+    return {
+        "meta": policy(meta),
+        "naive": policy(naive),
+        "specialised": [policy(p) for p in specialised],
+        "designs": [d.tolist() for d in designs],
+        **{
+            key: getattr(exp, key).model_dump(mode="json")
+            for key in ("robot", "terrain", "environment", "evaluation", "adaptation", "training")
+        },
+        "episodes": exp.compare.episodes,
+        "seconds": exp.compare.seconds,
+    }
+
+
+def kept_seeds(path: Path, settings: dict, seeds, scores, spec_scores) -> list:
+    """The seeds of ``path`` (a compare.json) that ``seeds`` asks for, their scores appended
+    to ``scores`` and ``spec_scores``; a clear error if it was made under other settings."""
+    if not path.exists():
+        raise UserError(
+            f"compare --resume: {path} does not exist; there is no comparison to go on with "
+            "in that folder (run without --resume to start one)."
+        )
+    stored = json.loads(path.read_text())
+    theirs = stored.get("settings", {})
+    differ = sorted(k for k in settings.keys() | theirs.keys() if settings.get(k) != theirs.get(k))
+    if differ:
+        raise UserError(
+            f"compare --resume: {path} was made under other settings ({', '.join(differ)} "
+            "differ); its scores cannot be pooled with this file's. Resume with the file it "
+            "was made with, or give another --out."
+        )
+    keep = [i for i, s in enumerate(stored["seeds"]) if s in seeds]
+    for row, per in zip(stored["grid"], scores, strict=True):
+        for key, values in per.items():
+            values.extend(row[key]["per_seed"][i] for i in keep)
+    for row, per in zip(stored["specialised"], spec_scores, strict=True):
+        for key, values in per.items():
+            values.extend(row[key]["per_seed"][i] for i in keep)
+    return [stored["seeds"][i] for i in keep]
+
+
+def summary(designs, scores, specialised, spec_scores) -> dict:
+    """Per design each figure over the seeds scored, the paired differences and verdicts;
+    the specialised rows."""
     grid = []
+    labels = ("naive", "naive_adapted", "meta", "meta_adapted")
     for design, per in zip(designs, scores, strict=True):
         diff = paired(per["meta_adapted"], per["naive_adapted"])
         grid.append(
@@ -194,28 +283,26 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None) -> dict:
     count = {
         who: sum(r["better_after_adaptation"] == who for r in grid) for who in ("meta", "naive")
     }
-    result = {
-        "names": [d.name for d in factory.dims],
-        "seeds": seeds,
+    return {
         "interval": "95% Student-t interval over seeds of the paired difference (the same "
         "seeds score every policy); none with one seed",
         "grid": grid,
         "specialised": spec_rows,
         "meta_beats_naive_after_adaptation": f"{count['meta']}/{len(grid)}",
         "naive_beats_meta_after_adaptation": f"{count['naive']}/{len(grid)}",
-        "meta": meta.path,
-        "naive": naive.path,
-        "terrain": exp.terrain.model_dump(mode="json"),
-        "episodes": cfg.episodes,
-        "seconds": cfg.seconds,
-        "adaptation": exp.adaptation.model_dump(),
     }
-    out_dir.mkdir(parents=True, exist_ok=True)
-    atomic_write_bytes(
-        out_dir / "compare.json", lambda f: f.write(json.dumps(result, indent=2).encode())
-    )
-    plot_compare(result, axes, out_dir / "compare.png")
-    return result
+
+
+def protocol_summary(exp: Experiment, settings: dict) -> dict:
+    return {
+        "meta": settings["meta"]["path"],
+        "naive": settings["naive"]["path"],
+        "terrain": exp.terrain.model_dump(mode="json"),
+        "episodes": exp.compare.episodes,
+        "seconds": exp.compare.seconds,
+        "adaptation": exp.adaptation.model_dump(),
+        "settings": settings,
+    }
 
 
 def plot_compare(result: dict, axes, path: Path) -> None:

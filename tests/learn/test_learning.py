@@ -291,6 +291,19 @@ def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
         wins[row["better_after_adaptation"]] = wins.get(row["better_after_adaptation"], 0) + 1
     assert result["meta_beats_naive_after_adaptation"] == f"{wins['meta']}/4"
     assert result["naive_beats_meta_after_adaptation"] == f"{wins['naive']}/4"
+    # compare.json is kept: a second run into the folder is refused, --resume keeps its seeds
+    r = run_cli("compare", path, "--out", out, "--grid", "2", "--seeds", "2")
+    assert r.returncode == 2 and f"--resume {out}" in r.stderr
+    r = run_cli("compare", path, "--resume", out, "--grid", "2", "--seeds", "3", "--json")
+    assert r.returncode == 0, r.stderr
+    more = json.loads(r.stdout)
+    assert more["seeds"] == [3, 4, 5] and more["complete"]
+    for old, new in zip(result["grid"], more["grid"], strict=True):
+        assert new["meta_adapted"]["per_seed"][:2] == old["meta_adapted"]["per_seed"]
+        assert len(new["naive"]["per_seed"]) == 3
+    assert len(more["specialised"][0]["specialised"]["per_seed"]) == 3
+    r = run_cli("compare", path, "--resume", out, "--grid", "2", "--episodes", "2")
+    assert r.returncode == 2 and "other settings (episodes differ)" in r.stderr, r.stderr
     r = run_cli("compare", path, "--out", tmp_path / "bad", "--seeds", "0")
     assert r.returncode == 2 and "--seeds 0" in r.stderr and "compare.seeds" in r.stderr
     assert (out / "compare.png").stat().st_size > 1000
