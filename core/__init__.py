@@ -11,7 +11,16 @@ __version__ = "0.1.0"
 
 # The Python API (``legforge.workflows``), loaded on first use so that a plugin's
 # ``from legforge import hookimpl`` stays light.
-_API = ("load_experiment", "optimize", "costmap", "train", "evaluate", "adapt", "export")
+_API = (
+    "load_experiment",
+    "optimize",
+    "costmap",
+    "compare",
+    "train",
+    "evaluate",
+    "adapt",
+    "export",
+)
 
 
 def __getattr__(name: str):

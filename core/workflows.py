@@ -77,6 +77,24 @@ def costmap(
     return {**data, "run_dir": str(run_dir)}
 
 
+def compare(
+    exp: Experiment | str | Path | dict,
+    *,
+    out: str | Path | None = None,
+    resume: bool = False,
+    progress=None,
+) -> dict:
+    """Meta against naive (and specialised) policies, as ``legforge compare``:
+    ``compare.json``'s contents and the folder; ``resume`` keeps the seeds ``out`` holds."""
+    from legforge.design.compare import run_compare
+
+    exp = _experiment(exp)
+    if resume and out is None:
+        raise UserError("compare(resume=True): give out, the folder whose seeds to keep.")
+    run_dir = _run_dir(exp, "compare", out)
+    return {**run_compare(exp, run_dir, progress=progress, resume=resume), "run_dir": str(run_dir)}
+
+
 def train(
     exp: Experiment | str | Path | dict,
     *,

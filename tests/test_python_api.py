@@ -4,9 +4,11 @@ import json
 
 import numpy as np
 import onnxruntime
+import pytest
 import torch
 
 import legforge
+from legforge.api.errors import UserError
 from legforge.learn.policy import load_policy
 from legforge.learn.ppo import Learner
 from legforge.sim.builders import model_factory
@@ -29,6 +31,21 @@ def test_a_tiny_optimisation_through_the_python_api(meta_policy, tmp_path):
     assert scored["design"] == result["best_design"] and "adapted" in scored
     adapted = legforge.adapt(str(meta_policy), {"thigh_length_scale": 0.8}, updates=1)
     assert set(adapted) == {"actor", "critic", "adaptation_reward"}
+
+
+def test_compare_through_the_python_api_keeps_its_seeds(meta_policy, tmp_path):
+    compare = {"meta": str(meta_policy), "naive": str(meta_policy), "grid": 2, "episodes": 2}
+    exp = {**TRAIN, "compare": {**compare, "seconds": 0.2}}
+    first = legforge.compare(exp, out=tmp_path / "cmp")
+    assert first["seeds"] == [2] and len(first["grid"]) == 4 and first["complete"]
+    # one policy against itself: the same scores, so no design can separate them
+    assert first["meta_beats_naive_after_adaptation"] == "0/4"
+    exp["compare"]["seeds"] = 2
+    more = legforge.compare(exp, out=tmp_path / "cmp", resume=True)
+    assert more["seeds"] == [2, 3] and more["run_dir"] == str(tmp_path / "cmp")
+    assert more["grid"][0]["meta"]["per_seed"][0] == first["grid"][0]["meta"]["per_seed"][0]
+    with pytest.raises(UserError, match="--resume"):
+        legforge.compare(exp, out=tmp_path / "cmp")
 
 
 def test_export_round_trip_onnxruntime_matches_the_torch_actor(meta_policy, tmp_path):
