@@ -1,4 +1,5 @@
-"""The ``environment`` section: the policy's MDP where it departs from fixed choices."""
+"""The ``environment`` section (the policy's MDP where it departs from fixed choices) and
+the ranges of the velocity commands."""
 
 from __future__ import annotations
 
@@ -95,3 +96,14 @@ class EnvironmentConfig(Section):
             return data
         preset = data.get("preset", "paper")
         return {**ENVIRONMENT_PRESETS.get(preset, {}), **data}
+
+
+class CommandRanges(Section):
+    """Ranges of the random velocity commands, in the base frame."""
+
+    v_x_mps: tuple[float, float] = Field((-1.0, 1.0), description="Forward velocity range, m/s.")
+    v_y_mps: tuple[float, float] = Field((-0.5, 0.5), description="Lateral velocity range, m/s.")
+    w_z_rad_s: tuple[float, float] = Field((-1.0, 1.0), description="Yaw rate range, rad/s.")
+    resample_s: float = Field(
+        5.0, gt=0, description="Mean time between command resamples within an episode, s."
+    )

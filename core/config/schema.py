@@ -13,18 +13,7 @@ from typing import Annotated, Any, ClassVar, Literal, Union
 from pydantic import BaseModel, Field, create_model, model_validator
 
 from legforge.api.registry import Registry, get_registry
-from legforge.config.environment import EnvironmentConfig, Section
-
-
-class CommandRanges(Section):
-    """Ranges of the random velocity commands, in the base frame."""
-
-    v_x_mps: tuple[float, float] = Field((-1.0, 1.0), description="Forward velocity range, m/s.")
-    v_y_mps: tuple[float, float] = Field((-0.5, 0.5), description="Lateral velocity range, m/s.")
-    w_z_rad_s: tuple[float, float] = Field((-1.0, 1.0), description="Yaw rate range, rad/s.")
-    resample_s: float = Field(
-        5.0, gt=0, description="Mean time between command resamples within an episode, s."
-    )
+from legforge.config.environment import CommandRanges, EnvironmentConfig, Section
 
 
 class TrainingConfig(Section):
@@ -56,6 +45,11 @@ class TrainingConfig(Section):
         True,
         description="Clip the value loss around the old values (rsl-rl's default; the clip is "
         "clip_param in return units, tight for returns of 60-90).",
+    )
+    fall_demotes: bool = Field(
+        False,
+        description="Terrain curriculum: a robot that falls moves to an easier row, however far "
+        "it walked (default: distance alone decides, as in legged_gym).",
     )
     random_episode_starts: bool = Field(
         False,

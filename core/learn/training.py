@@ -76,6 +76,7 @@ class TrainingRun:
             commands=t.commands,
             seed=exp.seed,
             curriculum=levels > 0 and not self.algorithm.cuts_episodes,
+            fall_demotes=t.fall_demotes,
             environment=exp.environment,
         )
         self.learner = Learner(self.env, t, t.steps_per_env, device=self.device)

@@ -2,7 +2,9 @@
 
 With a curriculum a robot that walked far enough at its episode's end moves to a harder
 row, one that walked less than 40% of its commanded distance to an easier one, and one
-that masters the hardest row goes to a random row (as in legged_gym). The commanded
+that masters the hardest row goes to a random row (as in legged_gym); with
+``training.fall_demotes`` a robot that fell moves to an easier row however far it walked.
+The commanded
 distance is how far a robot that tracked every command exactly would be from its spawn
 point (a "ghost" following the commands, yaw rate included: a perfect tracker of a turn
 walks an arc, not a straight line). Without one,
@@ -12,13 +14,14 @@ each episode starts on a random row. Columns (terrain kinds) are always random.
 from __future__ import annotations
 
 import numpy as np
+import torch
 
 
 class TerrainRows:
     """Each environment's row ``level (n,)`` and column ``col (n,)`` on ``ground``."""
 
-    def __init__(self, ground, num_envs: int, curriculum: bool):
-        self.ground, self.curriculum = ground, curriculum
+    def __init__(self, ground, num_envs: int, curriculum: bool, fall_demotes: bool = False):
+        self.ground, self.curriculum, self.fall_demotes = ground, curriculum, fall_demotes
         self.level = np.zeros(num_envs, dtype=int)
         self.col = np.zeros(num_envs, dtype=int)
         self.ghost = np.zeros((num_envs, 3))  # x, y, yaw of the exact command follower
@@ -41,16 +44,27 @@ class TerrainRows:
         """How far the ghosts of ``ids`` are from their spawn points ``(len(ids), 2)``."""
         return np.linalg.norm(self.ghost[ids, :2] - spawn_xy, axis=1)
 
+    def state_dict(self) -> dict:
+        return {k: torch.from_numpy(getattr(self, k).copy()) for k in ("level", "col", "ghost")}
+
+    def load_state_dict(self, state: dict) -> None:
+        for key, value in state.items():  # no ghost in checkpoints made before 2026-12-13
+            getattr(self, key)[:] = value.numpy()
+
     @property
     def moves(self) -> bool:
         return self.ground is not None and len(self.ground.levels) > 1 and self.curriculum
 
-    def promote(self, ids, u, walked_m: np.ndarray, expected_m: np.ndarray) -> None:
-        """Move ``ids`` at their episode's end; ``u (len(ids),)`` uniforms for the random row."""
+    def promote(self, ids, u, walked_m: np.ndarray, expected_m: np.ndarray, fell=None) -> None:
+        """Move ``ids`` at their episode's end; ``u (len(ids),)`` uniforms for the random row.
+        With ``fall_demotes``, one that fell (``fell``, bool per id) moves down whatever it
+        walked."""
         if not self.moves:
             return
-        up = walked_m > 0.4 * self.ground.tile_m
-        down = (walked_m < 0.4 * expected_m) & ~up
+        if fell is None or not self.fall_demotes:
+            fell = np.zeros(len(ids), bool)
+        up = (walked_m > 0.4 * self.ground.tile_m) & ~fell
+        down = ((walked_m < 0.4 * expected_m) | fell) & ~up
         top = len(self.ground.levels) - 1
         level = self.level[ids] + up - down
         level = np.where(level > top, (u * (top + 1)).astype(int), level)

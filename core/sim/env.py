@@ -46,6 +46,7 @@ class BatchEnv(VecEnv):
         seed: int = 0,
         designs: np.ndarray | None = None,
         curriculum: bool = False,
+        fall_demotes: bool = False,
         groups: int = 1,
         episode_s: float = 20.0,
         substeps: int = 4,
@@ -81,7 +82,7 @@ class BatchEnv(VecEnv):
         self.phase = np.zeros((n, len(legs)))
         self.frequency = np.full((n, len(legs)), gait.BASE_FREQUENCY_HZ)
         self.commands = Commands(commands, n, self.dt)
-        self.rows = TerrainRows(self.ground, n, curriculum)
+        self.rows = TerrainRows(self.ground, n, curriculum, fall_demotes)
         self.actions = np.zeros((n, 2, self.num_actions))  # the last two
         self.targets = np.zeros((n, 2, joints))  # foot targets at t-1, t-2
         self.q_des = self.default_q.copy()
@@ -198,9 +199,10 @@ class BatchEnv(VecEnv):
 
     # --- resets ----------------------------------------------------------------------
 
-    def reset_idx(self, ids: np.ndarray, episode_end: bool = True) -> None:
+    def reset_idx(self, ids: np.ndarray, episode_end: bool = True, fell=None) -> None:
         """Start new episodes; the curriculum moves rows only at real episode ends (a fall or
-        the time limit), not when a reset cuts an episode short (new designs, ``reset()``)."""
+        the time limit), not when a reset cuts an episode short (new designs, ``reset()``);
+        ``fell``: which of ``ids`` fell."""
         ids = np.asarray(ids, dtype=int)
         if len(ids) == 0:
             return
@@ -210,7 +212,7 @@ class BatchEnv(VecEnv):
         if episode_end and self.rows.moves:
             walked = np.linalg.norm(self.qpos[ids, :2] - self.spawn_xy[ids], axis=1)
             expected = self.rows.commanded_m(ids, self.spawn_xy[ids])
-            self.rows.promote(ids, u[:, 0], walked, expected)
+            self.rows.promote(ids, u[:, 0], walked, expected, fell)
         if episode_end and self.redraw_designs is not None:
             self._redesign(ids, self.redraw_designs(self._draw(ids, self.designs.shape[1])))
         xy, ground_z = self.rows.spawn(ids, u[:, 1:5])
@@ -313,7 +315,7 @@ class BatchEnv(VecEnv):
         self.diverged_total += int(diverged.sum())
         episode_stats = {"fall_rate": fell[done].mean() if done.any() else 0.0}
         reset_ids = np.flatnonzero(done)
-        self.reset_idx(reset_ids)
+        self.reset_idx(reset_ids, fell=fell[reset_ids])
         if len(reset_ids):  # only the reset environments' state changed
             fresh = robot_state(self, reset_ids)
             for key, value in fresh.items():
@@ -356,11 +358,7 @@ class BatchEnv(VecEnv):
             "foot_friction": torch.from_numpy(np.array(self.foot_friction)),
             "episode_length": self.episode_length_buf.clone(),
             "commands": {k: torch.from_numpy(getattr(c, k).copy()) for k in COMMAND_STATE},
-            "rows": {
-                "level": torch.from_numpy(r.level.copy()),
-                "col": torch.from_numpy(r.col.copy()),
-                "ghost": torch.from_numpy(r.ghost.copy()),
-            },
+            "rows": r.state_dict(),
             "buffers": buffers,
             "diverged_total": self.diverged_total,
             "seed": self.seed,
@@ -383,10 +381,7 @@ class BatchEnv(VecEnv):
         self.episode_length_buf[:] = state["episode_length"]
         for key, value in state["commands"].items():
             getattr(self.commands, key)[:] = value.numpy()
-        self.rows.level[:] = state["rows"]["level"].numpy()
-        self.rows.col[:] = state["rows"]["col"].numpy()
-        if "ghost" in state["rows"]:  # absent in checkpoints made before 2026-12-13
-            self.rows.ghost[:] = state["rows"]["ghost"].numpy()
+        self.rows.load_state_dict(state["rows"])
         for key, value in state["buffers"].items():
             setattr(self, key, value.numpy().copy())
         self.diverged_total = int(state["diverged_total"])

@@ -390,6 +390,26 @@ def test_the_curriculum_measures_turns_against_the_arc_a_perfect_tracker_walks()
     assert rows.level.tolist() == [1, 0]  # the tracker stays, the one that stood is demoted
 
 
+def test_with_fall_demotes_a_robot_that_fell_moves_down_however_far_it_walked():
+    from legforge.sim.curriculum import TerrainRows
+
+    ground = factory(terrain="hills").ground
+    ground = TerrainField(ground.terrains, [0.2, 0.5, 0.8], seed=0)
+    far, expected = np.full(3, 0.5 * ground.tile_m), np.full(3, 1.0)
+    fell = np.array([True, False, True])
+    for demotes, after in ((False, [2, 2, 2]), (True, [0, 2, 0])):
+        rows = TerrainRows(ground, 3, curriculum=True, fall_demotes=demotes)
+        rows.level[:] = 1
+        rows.promote(np.arange(3), np.zeros(3), far, expected, fell)
+        assert rows.level.tolist() == after  # far enough: up, unless it fell and falls count
+    env = BatchEnv(factory(terrain="hills"), 2, commands=CommandRanges(), curriculum=True)
+    saved = env.state_dict()["rows"]
+    assert set(saved) == {"level", "col", "ghost"}
+    env.rows.level[:] = 7
+    env.rows.load_state_dict(saved)
+    assert env.rows.level.tolist() == saved["level"].tolist()
+
+
 @pytest.mark.parametrize("robot", ["custom_quadruped", "anymal_b"])
 def test_joint_ranges_are_radians(robot):
     """The abduction range is the robot's figure in radians (MjSpec reads degrees unless
