@@ -55,6 +55,7 @@ def _scorer(exp: Experiment, cfg, seed, factory):
     return score, adapter
 
 
+LABELS = ("naive", "naive_adapted", "meta", "meta_adapted")
 METRICS = (
     "mean_reward",
     "vel_error_mps",
@@ -148,8 +149,7 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None, resume: bool = Fa
     factory = model_factory(exp, observed=ranges[0])
     axes, designs = compared_designs(factory.dims, cfg, exp.seed)
     settings = protocol(exp, meta, naive, specialised, designs)
-    labels = ("naive", "naive_adapted", "meta", "meta_adapted")
-    scores = [{k: [] for k in labels} for _ in designs]
+    scores = [{k: [] for k in LABELS} for _ in designs]
     spec_scores = [{"specialised": [], "meta_adapted": []} for _ in specialised]
     path = out_dir / "compare.json"
     done = kept_seeds(path, settings, seeds, scores, spec_scores) if resume else []
@@ -202,7 +202,8 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None, resume: bool = Fa
 
 def protocol(exp: Experiment, meta, naive, specialised, designs) -> dict:
     """What a comparison's scores depend on: the policies (by content), the designs, the
-    robot, terrain, environment, commands, episodes and adaptation."""
+    robot, terrain, environment, evaluation commands, the training section's PPO settings
+    (adaptation runs with them), adaptation, episodes and seconds."""
 
     def policy(pol) -> dict:
         return {"path": pol.path, "sha256": hashlib.sha256(Path(pol.path).read_bytes()).hexdigest()}
@@ -239,10 +240,8 @@ def kept_seeds(path: Path, settings: dict, seeds, scores, spec_scores) -> list:
             "was made with, or give another --out."
         )
     keep = [i for i, s in enumerate(stored["seeds"]) if s in seeds]
-    for row, per in zip(stored["grid"], scores, strict=True):
-        for key, values in per.items():
-            values.extend(row[key]["per_seed"][i] for i in keep)
-    for row, per in zip(stored["specialised"], spec_scores, strict=True):
+    rows = [*stored["grid"], *stored["specialised"]]
+    for row, per in zip(rows, [*scores, *spec_scores], strict=True):
         for key, values in per.items():
             values.extend(row[key]["per_seed"][i] for i in keep)
     return [stored["seeds"][i] for i in keep]
@@ -252,13 +251,12 @@ def summary(designs, scores, specialised, spec_scores) -> dict:
     """Per design each figure over the seeds scored, the paired differences and verdicts;
     the specialised rows."""
     grid = []
-    labels = ("naive", "naive_adapted", "meta", "meta_adapted")
     for design, per in zip(designs, scores, strict=True):
         diff = paired(per["meta_adapted"], per["naive_adapted"])
         grid.append(
             {
                 "design": design.tolist(),
-                **{k: summarise(per[k]) for k in labels},
+                **{k: summarise(per[k]) for k in LABELS},
                 "adaptation_gain": {
                     k: paired(per[f"{k}_adapted"], per[k]) for k in ("naive", "meta")
                 },
