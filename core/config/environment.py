@@ -82,6 +82,13 @@ class EnvironmentConfig(Section):
         description="The generator's swing height as a share of the leg (thigh + shank): "
         "0.12 lifts the nominal 0.7 m leg's feet 8.4 cm.",
     )
+    follow_ground: bool = Field(
+        False,
+        description="The trajectory generator's feet follow the ground: each stance foot's "
+        "target moves up or down by its ground's height over the four feet's mean ground, a "
+        "swing foot's by the highest ground within 10 cm of it (so it lifts over a step's "
+        "edge); 0 on flat ground. The paper's generator assumes flat ground.",
+    )
     terrain_scan: bool = Field(
         False,
         description="Add a terrain scan to the observation: the ground under a 7 x 5 grid "

@@ -6,12 +6,16 @@ lengths, read from the compiled model) turns foot targets into joint targets. Th
 periodic target lifts the foot in swing; with ``environment.stride`` it also strides:
 in stance the foot moves back at the speed the command asks of it (base velocity plus
 yaw rate times the foot's lever arm), in swing it returns forward (``stride_offset``).
+With ``environment.follow_ground`` the feet follow the ground under them
+(``ground_offset``); the paper's generator assumes flat ground.
 Arrays are ``(num_envs, legs, ...)``, legs in the robot's order (``Robot.legs``).
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from legforge.sim.state import quat_rotate_inverse
 
 BASE_FREQUENCY_HZ = 1.25  # our choice: a trot at 1.25 Hz, as in Lee et al. 2020
 
@@ -125,3 +129,25 @@ def stride_offset(
 
 def advance(phase: np.ndarray, frequency_hz: np.ndarray, dt_s: float) -> np.ndarray:
     return (phase + 2 * np.pi * frequency_hz * dt_s) % (2 * np.pi)
+
+
+# a foot's ring: its centre and 8 points on a 10 cm circle (our choice; also the points of
+# the observation's height scan)
+_ANGLES = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+FOOT_RING_XY = np.concatenate([[[0.0, 0.0]], 0.1 * np.stack([np.cos(_ANGLES), np.sin(_ANGLES)], 1)])
+
+
+def ground_offset(ground, feet, swing, quat, legs_m) -> np.ndarray:
+    """Foot target offset ``(n, legs, 3)``, base axes, that makes the generator follow the
+    ground (``environment.follow_ground``): each foot moves along the world's up by its
+    ground's height over the mean of the four feet's, a stance foot's ground being the
+    height under it and a swing foot's the highest on its ring (``FOOT_RING_XY``), so that
+    it lifts over a step's edge before it reaches it. ``feet (n, legs, 3)``: world
+    positions; ``quat (n, 4)``: the base's orientation; offsets clipped to 0.3 of the leg
+    ``legs_m (n, legs)``."""
+    under = ground.height_at(feet[..., :2])
+    ring = ground.height_at(feet[:, :, None, :2] + FOOT_RING_XY).max(axis=-1)
+    height = np.where(swing, ring, under)
+    offset = np.clip(height - height.mean(axis=1, keepdims=True), -0.3 * legs_m, 0.3 * legs_m)
+    up_b = quat_rotate_inverse(quat, np.tile([0.0, 0.0, 1.0], (len(quat), 1)))
+    return offset[..., None] * up_b[:, None, :]

@@ -14,9 +14,7 @@ import numpy as np
 
 from legforge.sim import gait
 
-# height scan around each foot: the centre and 8 points on a 10 cm circle (our choice)
-_ANGLES = np.linspace(0, 2 * np.pi, 8, endpoint=False)
-SCAN_XY = np.concatenate([[[0.0, 0.0]], 0.1 * np.stack([np.cos(_ANGLES), np.sin(_ANGLES)], 1)])
+SCAN_XY = gait.FOOT_RING_XY  # height scan around each foot: its ring of 9 points
 
 
 def height_scan(env, feet: np.ndarray) -> np.ndarray:

@@ -162,6 +162,42 @@ def test_swing_clearance_share_sets_how_high_the_generator_lifts_the_feet():
     assert EnvironmentConfig(preset="stride").swing_clearance_share == 0.12  # every preset's
 
 
+def test_follow_ground_moves_each_foot_by_its_ground_over_the_feet_mean():
+    """``follow_ground``: a stance foot's target moves along the world's up by its ground
+    over the four feet's mean, a swing foot's by the highest ground on its 10 cm ring; on
+    flat ground the targets are those of the plain generator."""
+    from types import SimpleNamespace
+
+    from legforge.config.environment import EnvironmentConfig
+    from legforge.sim import gait
+
+    plain, follow = make_env(2), make_env(2, environment=EnvironmentConfig(follow_ground=True))
+    actions = torch.from_numpy(np.random.default_rng(0).normal(size=(2, plain.num_actions)))
+    for _ in range(5):
+        plain.step(actions.float())
+        follow.step(actions.float())
+    np.testing.assert_array_equal(follow.q_des, plain.q_des)
+
+    # a step 0.1 m high for x > 0.5; feet at x = 0, 0, 1, 0.45; the base level
+    ground = SimpleNamespace(height_at=lambda xy: 0.1 * (xy[..., 0] > 0.5))
+    feet = np.array([[[0.0, 0.2, 0.0], [0.0, -0.2, 0.0], [1.0, 0.2, 0.1], [0.45, -0.2, 0.0]]])
+    level = np.array([[1.0, 0.0, 0.0, 0.0]])
+    stance = np.zeros((1, 4), bool)
+    legs_m = np.full((1, 4), 0.7)
+    got = gait.ground_offset(ground, feet, stance, level, legs_m)
+    np.testing.assert_allclose(got[0, :, 2], [-0.025, -0.025, 0.075, -0.025])
+    np.testing.assert_allclose(got[..., :2], 0.0, atol=1e-12)
+    swing = np.array([[False, False, False, True]])  # the last foot is 5 cm from the step
+    got = gait.ground_offset(ground, feet, swing, level, legs_m)
+    np.testing.assert_allclose(got[0, :, 2], [-0.05, -0.05, 0.05, 0.05])
+    tall = SimpleNamespace(height_at=lambda xy: 1.0 * (xy[..., 0] > 0.5))  # clipped to 0.21 m
+    assert gait.ground_offset(tall, feet, stance, level, legs_m)[0, 2, 2] == pytest.approx(0.21)
+    # the base rolled 90 degrees about x: its y axis points up
+    rolled = np.array([[np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0, 0.0]])
+    got = gait.ground_offset(ground, feet, stance, rolled, legs_m)
+    np.testing.assert_allclose(got[0, 2], [0.0, 0.075, 0.0], atol=1e-12)
+
+
 def test_the_terrain_scan_turns_with_the_heading_and_reads_the_ground():
     """``terrain_scan`` adds 35 values before the design: the base height over the ground
     less the standing height under a grid turned with the base's yaw (x-major order)."""
