@@ -374,7 +374,8 @@ def test_shipped_policy_loads_by_name():
 )
 def test_every_policy_an_example_names_ships_and_fits_it(path):
     """An example's policies are shipped; those it scores with are for its robot and design
-    (a training's start policy may be another's: fit_inputs, the anymal_b run)."""
+    (a training's start policy may be another's: fit_inputs, the anymal_b run), and a
+    comparison's are of its environment."""
     data = yaml.safe_load(path.read_text())
     compare = data.get("compare") or {}
     scored = [data.get("policy"), compare.get("meta"), compare.get("naive")]
@@ -388,6 +389,10 @@ def test_every_policy_an_example_names_ships_and_fits_it(path):
             assert policy.experiment.robot.type == data["robot"]["type"], name
         if name in scored:
             assert [d["name"] for d in policy.payload["design_space"]] == dims, name
+    if compare:  # compare scores every policy under the file's environment: theirs
+        environment = load_experiment(path).environment
+        for name in filter(None, [compare.get("meta"), compare.get("naive"), *at_own_design]):
+            assert load_policy(name).experiment.environment == environment, name
 
 
 def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
