@@ -145,9 +145,8 @@ def ground_offset(ground, feet, swing, quat, legs_m) -> np.ndarray:
     it lifts over a step's edge before it reaches it. ``feet (n, legs, 3)``: world
     positions; ``quat (n, 4)``: the base's orientation; offsets clipped to 0.3 of the leg
     ``legs_m (n, legs)``."""
-    under = ground.height_at(feet[..., :2])
-    ring = ground.height_at(feet[:, :, None, :2] + FOOT_RING_XY).max(axis=-1)
-    height = np.where(swing, ring, under)
+    ring = ground.height_at(feet[:, :, None, :2] + FOOT_RING_XY)  # [..., 0]: under the foot
+    height = np.where(swing, ring.max(axis=-1), ring[..., 0])
     offset = np.clip(height - height.mean(axis=1, keepdims=True), -0.3 * legs_m, 0.3 * legs_m)
     up_b = quat_rotate_inverse(quat, np.tile([0.0, 0.0, 1.0], (len(quat), 1)))
     return offset[..., None] * up_b[:, None, :]

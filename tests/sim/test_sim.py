@@ -178,6 +178,19 @@ def test_follow_ground_moves_each_foot_by_its_ground_over_the_feet_mean():
         follow.step(actions.float())
     np.testing.assert_array_equal(follow.q_des, plain.q_des)
 
+    # on steps the environment adds exactly ground_offset to the plain generator's targets
+    plain, follow = (
+        make_env(2, terrain="steps", environment=EnvironmentConfig(follow_ground=f))
+        for f in (False, True)
+    )
+    zero = np.zeros((2, plain.num_actions))
+    plain._joint_targets(zero)
+    feet, legs_m = follow.xpos[:, follow.foot_body], follow.geometry.thigh + follow.geometry.shank
+    follow._joint_targets(zero)
+    want = gait.ground_offset(follow.ground, feet, follow.swing, follow.qpos[:, 3:7], legs_m)
+    assert np.abs(want).max() > 1e-3  # the robots stand on uneven ground
+    np.testing.assert_allclose(follow.foot_target - plain.foot_target, want.reshape(2, -1))
+
     # a step 0.1 m high for x > 0.5; feet at x = 0, 0, 1, 0.45; the base level
     ground = SimpleNamespace(height_at=lambda xy: 0.1 * (xy[..., 0] > 0.5))
     feet = np.array([[[0.0, 0.2, 0.0], [0.0, -0.2, 0.0], [1.0, 0.2, 0.1], [0.45, -0.2, 0.0]]])
