@@ -16,6 +16,8 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from legforge.sim.gait import FOOT_RING_XY
+
 
 class TerrainRows:
     """Each environment's row ``level (n,)`` and column ``col (n,)`` on ``ground``."""
@@ -70,9 +72,12 @@ class TerrainRows:
         level = np.where(level > top, (u * (top + 1)).astype(int), level)
         self.level[ids] = np.clip(level, 0, top)
 
-    def spawn(self, ids, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def spawn(self, ids, u: np.ndarray, yaw: np.ndarray, feet_b: np.ndarray):
         """Spawn points ``(len(ids), 2)`` and ground heights for ``ids`` from uniforms
-        ``u (len(ids), 4)``: row (without a curriculum), column, offset in the tile."""
+        ``u (len(ids), 4)``: row (without a curriculum), column, offset in the tile. The
+        height is the highest ground under the base or within 5 cm of a foot, the feet
+        ``feet_b (len(ids), legs, 2)`` in the base frame turned by ``yaw``, so that no foot
+        starts inside a step."""
         if self.ground is None:
             return np.zeros((len(ids), 2)), np.zeros(len(ids))
         if not self.curriculum:
@@ -80,4 +85,9 @@ class TerrainRows:
         self.col[ids] = (u[:, 1] * self.ground.columns).astype(int)
         xy = self.ground.tile_centre(self.level[ids], self.col[ids])
         xy = xy + 2.0 * u[:, 2:4] - 1.0
-        return xy, self.ground.height_at(xy)
+        c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+        feet = xy[:, None] + np.stack(
+            [c * feet_b[..., 0] - s * feet_b[..., 1], s * feet_b[..., 0] + c * feet_b[..., 1]], -1
+        )
+        ring = self.ground.height_at(feet[:, :, None] + 0.5 * FOOT_RING_XY)
+        return xy, np.maximum(self.ground.height_at(xy), ring.max(axis=(1, 2)))

@@ -215,9 +215,10 @@ class BatchEnv(VecEnv):
             self.rows.promote(ids, u[:, 0], walked, expected, fell)
         if episode_end and self.redraw_designs is not None:
             self._redesign(ids, self.redraw_designs(self._draw(ids, self.designs.shape[1])))
-        xy, ground_z = self.rows.spawn(ids, u[:, 1:5])
-        self.backend.reset(ids)
         yaw = np.pi * (2.0 * u[:, 5] - 1.0)
+        feet_b = self.geometry.haa_xy[ids] + self.stance[ids, :, :2]
+        xy, ground_z = self.rows.spawn(ids, u[:, 1:5], yaw, feet_b)
+        self.backend.reset(ids)
         qpos = np.zeros((n, self.qpos.shape[1]))
         qpos[:, :2] = xy
         qpos[:, 2] = ground_z + self.standing_height[ids] + 0.02
@@ -298,7 +299,8 @@ class BatchEnv(VecEnv):
         reward = rewards.total(terms)
         steps = self.episode_length_buf.numpy()
         fell = terminations.fell(state, self.standing_height, diverged)
-        time_out = terminations.timed_out(steps, self.max_episode_length, diverged)
+        edge = self.ground is not None and self.ground.near_edge(self.qpos[:, :2])
+        time_out = terminations.timed_out(steps, self.max_episode_length, diverged, edge)
         done = fell | time_out
         reward = np.where(diverged, 0.0, reward)
         self.signals = objective_signals(

@@ -72,6 +72,14 @@ class TerrainField:
             h[y0 + 1, x0] * (1 - fx) + h[y0 + 1, x0 + 1] * fx
         ) * fy
 
+    def near_edge(self, xy: np.ndarray, margin_m: float = 1.0) -> np.ndarray:
+        """Which world points ``(n, 2)`` lie within ``margin_m`` of the heightfield's edge or
+        beyond it (no ground there); none on a plane."""
+        if self.heights is None:
+            return np.zeros(len(xy), dtype=bool)
+        half = np.asarray(self.size_m) / 2 - margin_m
+        return np.any(np.abs(xy) > half, axis=1)
+
     # --- the spec --------------------------------------------------------------------
 
     def add_to(self, spec: mujoco.MjSpec, conaffinity: int) -> None:

@@ -417,6 +417,40 @@ def test_height_lookup_matches_the_simulated_heightfield():
     assert np.ptp(f.ground.heights) > 0.1
 
 
+def test_a_robot_at_the_fields_edge_times_out_without_a_fall():
+    """Beyond the heightfield there is no ground: a robot within 1 m of its edge ends its
+    episode as a time-out, not a fall (on a plane there is no edge)."""
+    env = make_env(3, terrain="steps")
+    env.reset()
+    half = np.asarray(env.ground.size_m) / 2
+    env.qpos[1, 0] = half[0] - 0.5  # 0.5 m from the +x edge
+    env.qpos[2, 1] = -half[1] - 0.5  # beyond the -y edge
+    env.backend.forward(np.arange(3))
+    _, _, dones, extras = env.step(torch.zeros(3, env.num_actions))
+    assert dones.tolist() == [0, 1, 1] and extras["time_outs"].tolist() == [0, 1, 1]
+    assert env.ground.near_edge(
+        np.array([[half[0] - 1.1, 0.0], [0.0, half[1] - 0.9]])
+    ).tolist() == [
+        False,
+        True,
+    ]
+    plane = make_env(1)
+    assert plane.ground.near_edge(np.array([[1e3, 1e3]])).tolist() == [False]
+
+
+def test_no_foot_spawns_inside_the_ground():
+    """On hard steps every robot starts with each foot over the ground under it (the base is
+    raised over the highest ground near its feet)."""
+    env = BatchEnv(
+        factory(terrain="steps", difficulty=1.0), 64, commands=CommandRanges(), seed=3, nthread=2
+    )
+    env.reset()
+    feet = env.xpos[:, env.foot_body]
+    ground = env.ground.height_at(feet[..., :2])
+    assert (feet[..., 2] - env.foot_radius - ground).min() > 0.0
+    assert (feet[..., 2] - env.foot_radius - ground).max() > 0.1  # some hang over a low step
+
+
 def test_the_curriculum_measures_turns_against_the_arc_a_perfect_tracker_walks():
     """A robot that tracks v = 0.5 m/s at w = 0.5 rad/s for 20 s walks an arc whose chord is
     2 v / w |sin(w t / 2)| = 1.92 m, not v t = 10 m: it keeps its row."""
