@@ -89,6 +89,21 @@ class EnvironmentConfig(Section):
         "swing foot's by the highest ground within 10 cm of it (so it lifts over a step's "
         "edge); 0 on flat ground. The paper's generator assumes flat ground.",
     )
+    relief_lift: float = Field(
+        0.0,
+        ge=0,
+        description="With follow_ground, each swing foot lifts higher by this times the "
+        "relief under the robot (the highest less the lowest ground within 10 cm of its "
+        "four feet), at most relief_lift_max_share of the leg; 0 on flat ground. 0.75 "
+        "halved the falls on mid steps of the shipped policies (MODELS.md).",
+    )
+    relief_lift_max_share: float = Field(
+        0.14,
+        gt=0,
+        le=0.5,
+        description="The largest extra swing height relief_lift adds, as a share of the leg "
+        "(0.14: 10 cm on the nominal 0.7 m leg).",
+    )
     terrain_scan: bool = Field(
         False,
         description="Add a terrain scan to the observation: the ground under a 7 x 5 grid "

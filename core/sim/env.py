@@ -258,8 +258,7 @@ class BatchEnv(VecEnv):
             speed = gait.commanded_foot_velocity(self.commands.cmd, lever)
             target[..., :2] += gait.stride_offset(self.phase, self.frequency, speed)
         if self.environment.follow_ground and self.ground is not None:
-            feet, legs_m = self.xpos[:, self.foot_body], self.geometry.thigh + self.geometry.shank
-            target += gait.ground_offset(self.ground, feet, self.swing, self.qpos[:, 3:7], legs_m)
+            target += gait.follow_ground(self)
         target += self.environment.residual_scale_m * a[:, legs:].reshape(n, legs, 3)
         self.foot_target = target.reshape(n, -1)
         return self.geometry.inverse(target).reshape(n, -1)

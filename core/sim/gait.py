@@ -150,3 +150,20 @@ def ground_offset(ground, feet, swing, quat, legs_m) -> np.ndarray:
     offset = np.clip(height - height.mean(axis=1, keepdims=True), -0.3 * legs_m, 0.3 * legs_m)
     up_b = quat_rotate_inverse(quat, np.tile([0.0, 0.0, 1.0], (len(quat), 1)))
     return offset[..., None] * up_b[:, None, :]
+
+
+def follow_ground(env) -> np.ndarray:
+    """The foot target offset ``(n, legs, 3)`` of ``environment.follow_ground`` for
+    ``env``'s robots: ``ground_offset`` plus, with ``relief_lift``, a higher swing, the
+    generator's lift path (``foot_path``) again with the height ``relief_lift`` x the
+    relief under the robot (the highest less the lowest ground on its four feet's rings),
+    at most ``relief_lift_max_share`` of the leg, along the base's up."""
+    feet, legs_m = env.xpos[:, env.foot_body], env.geometry.thigh + env.geometry.shank
+    offset = ground_offset(env.ground, feet, env.swing, env.qpos[:, 3:7], legs_m)
+    config = env.environment
+    if config.relief_lift:
+        ring = env.ground.height_at(feet[:, :, None, :2] + FOOT_RING_XY)
+        relief = (ring.max(axis=(1, 2)) - ring.min(axis=(1, 2)))[:, None]
+        extra = np.minimum(config.relief_lift * relief, config.relief_lift_max_share * legs_m)
+        offset[..., 2] += foot_path(env.phase, extra)[0]
+    return offset

@@ -211,6 +211,41 @@ def test_follow_ground_moves_each_foot_by_its_ground_over_the_feet_mean():
     np.testing.assert_allclose(got[0, 2], [0.0, 0.075, 0.0], atol=1e-12)
 
 
+def test_relief_lift_raises_the_swing_by_the_relief_under_the_robot_capped():
+    """``relief_lift``: each swing foot's target rises by the generator's lift path with
+    the height relief_lift x (highest - lowest ground on the four feet's rings), at most
+    relief_lift_max_share of the leg; nothing on flat ground."""
+    from legforge.config.environment import EnvironmentConfig
+    from legforge.sim import gait
+
+    def env(terrain, **keys):
+        config = EnvironmentConfig(follow_ground=True, **keys)
+        return make_env(4, terrain=terrain, environment=config, seed=1)
+
+    zero = np.zeros((4, env("flat").num_actions))
+    flat, lifted = env("flat"), env("flat", relief_lift=1.0)
+    np.testing.assert_array_equal(lifted._joint_targets(zero), flat._joint_targets(zero))
+
+    for share in (0.5, 0.01):  # the cap far off, then binding
+        plain = env("steps", relief_lift_max_share=share)
+        lifted = env("steps", relief_lift=0.75, relief_lift_max_share=share)
+        for e in (plain, lifted):
+            e.phase[:] = np.linspace(0.3, 2.8, 4)[:, None] + [0.0, 3.2, 3.2, 0.0]
+        feet = lifted.xpos[:, lifted.foot_body]
+        plain._joint_targets(zero)
+        lifted._joint_targets(zero)
+        ring = lifted.ground.height_at(feet[:, :, None, :2] + gait.FOOT_RING_XY)
+        relief = ring.max(axis=(1, 2)) - ring.min(axis=(1, 2))
+        assert relief.max() > 0.02  # uneven ground under these robots
+        legs_m = lifted.geometry.thigh + lifted.geometry.shank
+        extra = np.minimum(0.75 * relief[:, None], share * legs_m)
+        want = np.where(lifted.swing, extra * np.sin(lifted.phase), 0.0)
+        got = (lifted.foot_target - plain.foot_target).reshape(4, 4, 3)
+        np.testing.assert_allclose(got[..., 2], want, atol=1e-12)
+        np.testing.assert_allclose(got[..., :2], 0.0, atol=1e-12)
+        assert np.abs(want).max() > 1e-3
+
+
 def test_the_terrain_scan_turns_with_the_heading_and_reads_the_ground():
     """``terrain_scan`` adds 35 values before the design: the base height over the ground
     less the standing height under a grid turned with the base's yaw (x-major order)."""
