@@ -68,7 +68,8 @@ class TrainingConfig(Section):
     init_policy: str | None = Field(
         None,
         description="Start from this policy's actor and critic (shipped name, checkpoint or "
-        "run folder) instead of random weights: a fine-tune, e.g. onto more terrains.",
+        "run folder) instead of random weights: a fine-tune, e.g. onto more terrains. With a "
+        "terrain curriculum the robots start on rows drawn from those its robots had reached.",
     )
     device: str = Field("auto", description="Torch device: auto (CUDA if present), cpu, cuda.")
 

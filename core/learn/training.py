@@ -138,10 +138,18 @@ class TrainingRun:
         return folder.last_checkpoint
 
     def _initialise(self, policy: str) -> None:
-        """Start from another policy's actor and critic (a fresh optimiser)."""
+        """Start from another policy's actor and critic (a fresh optimiser) and, with a
+        curriculum, on rows drawn from those its robots had reached (a policy that walks
+        the hardest rows does not start again on the easiest)."""
         scan = TERRAIN_SCAN_SIZE if self.exp.environment.terrain_scan else 0
         names = [d.name for d in self.factory.dims]
         payload = fit_inputs(load_checkpoint(policy), names, scan)
+        reached = payload.get("terrain_level")
+        if self.env.curriculum and reached is not None and int(reached.max()) > 0:
+            top = len(self.factory.ground.levels) - 1
+            rows = self.rng.choice(reached.numpy(), self.env.num_envs)
+            self.env.level[:] = np.minimum(rows, top)
+            self.env.reset()
         try:
             self.learner.load(payload, optimizer=False)
         except RuntimeError as exc:

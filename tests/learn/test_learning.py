@@ -10,7 +10,7 @@ from legforge.api.errors import UserError
 from legforge.config.loader import load_experiment
 from legforge.config.overrides import with_algorithm
 from legforge.learn.adaptation import Adapter, adapt_together, evaluate_policy
-from legforge.learn.checkpoints import SHIPPED_DIR, load_checkpoint
+from legforge.learn.checkpoints import SHIPPED_DIR, load_checkpoint, save_checkpoint
 from legforge.learn.policy import load_policy
 from legforge.learn.ppo import Learner
 from legforge.learn.training import TrainingRun, fit_inputs, open_run, train
@@ -407,6 +407,16 @@ def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
     assert trainer.factory.ground.columns % 3 == 0 and trainer.env.curriculum
     for key, value in first["actor"].items():  # the weights it starts from
         assert torch.equal(trainer.learner.alg.actor.state_dict()[key], value)
+    assert not trainer.env.level.any()  # a flat policy: the curriculum starts at row 0
+
+    # a policy that reached rows 6 and 7: a fine-tune's robots start on those rows
+    trainer.env.level[:] = np.arange(trainer.env.num_envs) % 2 + 6
+    save_checkpoint(tmp_path / "rows.pt", trainer.payload())
+    _, again = tiny(training={**mixed, "init_policy": str(tmp_path / "rows.pt")})
+    fine = TrainingRun(with_algorithm(again, "specialised"), tmp_path / "again")
+    assert set(fine.env.level.tolist()) == {6, 7}
+    row_y = fine.factory.ground.tile_centre(fine.env.level, fine.env.level * 0)[:, 1]
+    assert np.all(np.abs(fine.env.qpos[:, 1] - row_y) <= 1.0 + 1e-9)
 
     _, other = tiny(training={"hidden_dims": [16], "init_policy": str(run_dir)})
     with pytest.raises(UserError, match="init_policy"):
