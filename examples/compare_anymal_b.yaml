@@ -13,7 +13,7 @@ robot:
     - type: shank_length_scale
 terrain: {type: flat}
 objective: {type: C_v}
-environment: {preset: stride, follow_ground: true}  # the policies' (MODELS.md: the generator follows the ground)
+environment: {preset: stride, follow_ground: true, relief_lift: 0.3}  # the policies' (MODELS.md: the generator follows the ground)
 compare:
   meta: anymal_b
   naive: anymal_b-naive
