@@ -95,7 +95,7 @@ class EnvironmentConfig(Section):
         description="With follow_ground, each swing foot lifts higher by this times the "
         "relief under the robot (the highest less the lowest ground within 10 cm of its "
         "four feet), at most relief_lift_max_share of the leg; 0 on flat ground. 0.75 "
-        "halved the falls on mid steps of the shipped policies (MODELS.md).",
+        "about halved the 2-D policies' falls on mid steps (MODELS.md).",
     )
     relief_lift_max_share: float = Field(
         0.14,
