@@ -17,6 +17,7 @@ import numpy as np
 import torch
 
 from legforge.sim.gait import FOOT_RING_XY
+from legforge.sim.state import turn_by_yaw
 
 
 class TerrainRows:
@@ -85,9 +86,6 @@ class TerrainRows:
         self.col[ids] = (u[:, 1] * self.ground.columns).astype(int)
         xy = self.ground.tile_centre(self.level[ids], self.col[ids])
         xy = xy + 2.0 * u[:, 2:4] - 1.0
-        c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
-        feet = xy[:, None] + np.stack(
-            [c * feet_b[..., 0] - s * feet_b[..., 1], s * feet_b[..., 0] + c * feet_b[..., 1]], -1
-        )
+        feet = xy[:, None] + turn_by_yaw(feet_b, yaw)
         ring = self.ground.height_at(feet[:, :, None] + 0.5 * FOOT_RING_XY)
         return xy, np.maximum(self.ground.height_at(xy), ring.max(axis=(1, 2)))

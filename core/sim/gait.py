@@ -145,7 +145,15 @@ def ground_offset(ground, feet, swing, quat, legs_m) -> np.ndarray:
     it lifts over a step's edge before it reaches it. ``feet (n, legs, 3)``: world
     positions; ``quat (n, 4)``: the base's orientation; offsets clipped to 0.3 of the leg
     ``legs_m (n, legs)``."""
-    ring = ground.height_at(feet[:, :, None, :2] + FOOT_RING_XY)  # [..., 0]: under the foot
+    return _offset_over_rings(foot_rings(ground, feet), swing, quat, legs_m)
+
+
+def foot_rings(ground, feet) -> np.ndarray:
+    """The ground ``(n, legs, 9)`` on each foot's ring ``FOOT_RING_XY`` ([..., 0]: under it)."""
+    return ground.height_at(feet[:, :, None, :2] + FOOT_RING_XY)
+
+
+def _offset_over_rings(ring, swing, quat, legs_m) -> np.ndarray:
     height = np.where(swing, ring.max(axis=-1), ring[..., 0])
     offset = np.clip(height - height.mean(axis=1, keepdims=True), -0.3 * legs_m, 0.3 * legs_m)
     up_b = quat_rotate_inverse(quat, np.tile([0.0, 0.0, 1.0], (len(quat), 1)))
@@ -159,10 +167,10 @@ def follow_ground(env) -> np.ndarray:
     relief under the robot (the highest less the lowest ground on its four feet's rings),
     at most ``relief_lift_max_share`` of the leg, along the base's up."""
     feet, legs_m = env.xpos[:, env.foot_body], env.geometry.thigh + env.geometry.shank
-    offset = ground_offset(env.ground, feet, env.swing, env.qpos[:, 3:7], legs_m)
+    ring = foot_rings(env.ground, feet)
+    offset = _offset_over_rings(ring, env.swing, env.qpos[:, 3:7], legs_m)
     config = env.environment
     if config.relief_lift:
-        ring = env.ground.height_at(feet[:, :, None, :2] + FOOT_RING_XY)
         relief = (ring.max(axis=(1, 2)) - ring.min(axis=(1, 2)))[:, None]
         extra = np.minimum(config.relief_lift * relief, config.relief_lift_max_share * legs_m)
         offset[..., 2] += foot_path(env.phase, extra)[0]

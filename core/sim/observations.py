@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from legforge.sim import gait
+from legforge.sim.state import turn_by_yaw
 
 SCAN_XY = gait.FOOT_RING_XY  # height scan around each foot: its ring of 9 points
 
@@ -41,9 +42,7 @@ def terrain_scan(env) -> np.ndarray:
     qpos = env.qpos
     w, x, y, z = qpos[:, 3:7].T
     yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
-    gx, gy = GRID_XY[:, 0], GRID_XY[:, 1]
-    points = np.stack([qpos[:, :1] + c * gx - s * gy, qpos[:, 1:2] + s * gx + c * gy], -1)
+    points = qpos[:, None, :2] + turn_by_yaw(GRID_XY, yaw)
     ground = env.ground.height_at(points) if env.ground is not None else 0.0
     return np.clip(qpos[:, 2:3] - ground - env.standing_height[:, None], -1.0, 1.0)
 

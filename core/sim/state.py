@@ -12,6 +12,14 @@ def quat_rotate_inverse(q: np.ndarray, v: np.ndarray) -> np.ndarray:
     return v - w * t + np.cross(xyz, t)
 
 
+def turn_by_yaw(points_xy: np.ndarray, yaw: np.ndarray) -> np.ndarray:
+    """Horizontal points ``(k, 2)`` or ``(n, k, 2)`` turned by each heading ``yaw (n,)``
+    about the vertical: ``(n, k, 2)`` (base-frame offsets to world axes)."""
+    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+    x, y = points_xy[..., 0], points_xy[..., 1]
+    return np.stack([c * x - s * y, s * x + c * y], -1)
+
+
 def robot_state(env, rows=slice(None)) -> dict[str, np.ndarray]:
     """Base velocities, gravity, feet and contacts of ``env``'s environments ``rows``."""
     qpos, qvel, sensors = env.qpos[rows], env.qvel[rows], env.sensordata[rows]

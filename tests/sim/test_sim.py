@@ -463,12 +463,8 @@ def test_a_robot_at_the_fields_edge_times_out_without_a_fall():
     env.backend.forward(np.arange(3))
     _, _, dones, extras = env.step(torch.zeros(3, env.num_actions))
     assert dones.tolist() == [0, 1, 1] and extras["time_outs"].tolist() == [0, 1, 1]
-    assert env.ground.near_edge(
-        np.array([[half[0] - 1.1, 0.0], [0.0, half[1] - 0.9]])
-    ).tolist() == [
-        False,
-        True,
-    ]
+    points = np.array([[half[0] - 1.1, 0.0], [0.0, half[1] - 0.9]])
+    assert env.ground.near_edge(points).tolist() == [False, True]
     plane = make_env(1)
     assert plane.ground.near_edge(np.array([[1e3, 1e3]])).tolist() == [False]
 
