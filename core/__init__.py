@@ -20,6 +20,7 @@ _API = (
     "evaluate",
     "adapt",
     "export",
+    "average",
 )
 
 

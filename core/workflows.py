@@ -184,6 +184,19 @@ def export(
     return export_onnx(pol, _design(pol, design), Path(out).expanduser(), adapt)
 
 
+def average(checkpoints: list[str | Path], out: str | Path) -> dict:
+    """``legforge average``: the mean of several checkpoints' networks saved at ``out``;
+    returns where it came from (``out``, ``averaged_from``: each checkpoint's path and
+    iteration)."""
+    from legforge.learn.checkpoints import average_checkpoints, save_checkpoint
+
+    averaged = average_checkpoints(list(checkpoints))
+    path = Path(out).expanduser()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    save_checkpoint(path, averaged)
+    return {"out": str(path), "averaged_from": averaged["averaged_from"]}
+
+
 def terrain(exp: Experiment, spec: str) -> Experiment:
     """The experiment on another terrain, ``NAME[:PRESET]`` (as ``--terrain``)."""
     return with_terrain(exp, spec)
@@ -193,6 +206,7 @@ __all__ = [
     "ExperimentError",
     "UserError",
     "adapt",
+    "average",
     "costmap",
     "evaluate",
     "export",

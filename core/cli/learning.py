@@ -293,3 +293,26 @@ def export(
         f"observations, {sidecar['action']['size']} actions at {sidecar['control_rate_hz']:g} Hz)",
         highlight=False,
     )
+
+
+@app.command()
+def average(
+    checkpoints: list[str] = typer.Argument(
+        ..., help="Two or more checkpoints of one training (paths, run folders or shipped names)."
+    ),
+    out: Path = typer.Option(..., help="Output checkpoint file."),
+):
+    """One policy from the mean of several checkpoints' networks (late checkpoints of one
+    training walk better averaged than alone: MODELS.md)."""
+    from legforge import workflows
+
+    try:
+        result = workflows.average(checkpoints, out)
+    except UserError as exc:
+        fail(exc)
+    its = [c["iteration"] for c in result["averaged_from"]]
+    console.print(
+        f"wrote {result['out']}: the mean of {len(its)} checkpoints (iterations "
+        f"{min(its)} to {max(its)})",
+        highlight=False,
+    )

@@ -53,3 +53,54 @@ def load_checkpoint(name_or_path: str | Path) -> dict:
         raise UserError(f"{path}: not a legforge checkpoint (format {FORMAT} expected).")
     payload["path"] = str(path)
     return payload
+
+
+def average_checkpoints(names_or_paths: list[str | Path]) -> dict:
+    """One policy whose actor and critic are the mean of several checkpoints' (weights and
+    observation normalisers; the last one's integer counts), the rest of its payload the
+    last checkpoint's. A mean of checkpoints late in one training (Izmailov et al. 2018,
+    "Averaging weights leads to wider optima") walks better than any one of them:
+    MODELS.md, ``custom_quadruped-2d-naive-relief``. The result is a policy, not a run to
+    resume: no optimiser, environment or observation state."""
+    if len(names_or_paths) < 2:
+        raise UserError(
+            f"average: {len(names_or_paths)} checkpoint(s) given; give two or more of one "
+            f"training, e.g. run/checkpoints/model_{{300..500..10}}.pt."
+        )
+    payloads = [load_checkpoint(p) for p in names_or_paths]
+    last = payloads[-1]
+    for other in payloads[:-1]:
+        _check_same_networks(other, last)
+    averaged = {k: v for k, v in last.items() if k not in ("env", "obs", "path")}
+    for part in ("actor", "critic"):
+        averaged[part] = {
+            key: torch.stack([p[part][key] for p in payloads]).mean(0)
+            if torch.is_floating_point(value)
+            else value
+            for key, value in last[part].items()
+        }
+    averaged["optimizer"] = None  # Adam's moments belong to no averaged weights
+    averaged["averaged_from"] = [
+        {"path": p["path"], "iteration": int(p["iteration"])} for p in payloads
+    ]
+    return averaged
+
+
+def _check_same_networks(one: dict, other: dict) -> None:
+    robots = [p["experiment"].get("robot", {}).get("type") for p in (one, other)]
+    if robots[0] != robots[1]:
+        raise UserError(
+            f"average: {one['path']} is a policy for robot '{robots[0]}' and {other['path']} "
+            f"for '{robots[1]}'; average checkpoints of one training."
+        )
+    for part in ("actor", "critic"):
+        shapes = [{k: tuple(v.shape) for k, v in p[part].items()} for p in (one, other)]
+        if shapes[0] != shapes[1]:
+            key = next(
+                k for k in {**shapes[0], **shapes[1]} if shapes[0].get(k) != shapes[1].get(k)
+            )
+            raise UserError(
+                f"average: the {part} networks of {one['path']} and {other['path']} differ "
+                f"({key}: {shapes[0].get(key)} against {shapes[1].get(key)}); average "
+                f"checkpoints of one training."
+            )

@@ -16,7 +16,8 @@ optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
 adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
 evaluation:
   steps: 250
-# the meta-policy: at equal samples it scores designs better than the naive one on flat
-# ground and hills (MODELS.md, examples/compare_2d.yaml)
-policy: custom_quadruped-2d
+# the naive policy fine-tuned under the relief lift, its checkpoints averaged: on mid hills
+# it falls in 0-2% at the 9 designs of a 3 x 3 grid (the meta-policy: 2-44%) and earns
+# more at all 9 (MODELS.md, "custom_quadruped-2d-naive-relief")
+policy: custom_quadruped-2d-naive-relief
 seed: 0

@@ -16,8 +16,8 @@ optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
 adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
 evaluation:
   steps: 250
-# the naive policy fine-tuned under the relief lift: on mid steps it earns more than
-# custom_quadruped-2d-naive and the meta-policy at all 9 designs of a 3 x 3 grid and falls
-# less at 8 (MODELS.md, "custom_quadruped-2d-naive-relief")
+# the naive policy fine-tuned under the relief lift, its checkpoints averaged: on mid steps
+# it earns more than custom_quadruped-2d-naive and the meta-policy at all 9 designs of a
+# 3 x 3 grid and falls less at all 9 (MODELS.md, "custom_quadruped-2d-naive-relief")
 policy: custom_quadruped-2d-naive-relief
 seed: 0
