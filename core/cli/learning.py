@@ -303,7 +303,7 @@ def average(
     out: Path = typer.Option(..., help="Output checkpoint file."),
 ):
     """One policy from the mean of several checkpoints' networks (late checkpoints of one
-    training walk better averaged than alone: MODELS.md)."""
+    training: their mean earned more than any of them here, MODELS.md)."""
     from legforge import workflows
 
     try:

@@ -59,8 +59,9 @@ def average_checkpoints(names_or_paths: list[str | Path]) -> dict:
     """One policy whose actor and critic are the mean of several checkpoints' (weights and
     observation normalisers; the last one's integer counts), the rest of its payload the
     last checkpoint's. A mean of checkpoints late in one training (Izmailov et al. 2018,
-    "Averaging weights leads to wider optima") walks better than any one of them:
-    MODELS.md, ``custom_quadruped-2d-naive-relief``. The result is a policy, not a run to
+    "Averaging weights leads to wider optima") earned more than any one of them in every
+    case measured, and fell less where they already walked the terrain: MODELS.md,
+    ``custom_quadruped-2d-naive-relief``. The result is a policy, not a run to
     resume: no optimiser, environment or observation state."""
     if len(names_or_paths) < 2:
         raise UserError(
