@@ -6,7 +6,7 @@ PY := $(VENV)/bin/python
 # build the platform needs. Override with `make TORCH=torch==X.Y test`.
 TORCH ?= torch==2.13.0
 
-.PHONY: demo test install lint
+.PHONY: demo test test-native install lint
 
 $(VENV)/.installed: pyproject.toml Makefile
 	$(PYTHON) -m venv $(VENV)
@@ -23,6 +23,11 @@ lint: install
 
 test: install lint
 	$(VENV)/bin/pytest -q
+
+# The suite under each library's own kernels (AVX-512, AMX where the CPU has them) instead
+# of the default AVX2 pin: the README's quickstart is then checked within its tolerance.
+test-native: install
+	LEGFORGE_KERNELS=native $(VENV)/bin/pytest -q
 
 demo: install
 	$(VENV)/bin/legforge run examples/quickstart.yaml

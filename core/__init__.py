@@ -5,6 +5,12 @@ import os
 # Headless by default: offscreen rendering through EGL unless the user chose a backend.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+# The same costs on every x86-64 CPU: torch's, MKL's and NumPy's kernels pinned to AVX2
+# before those libraries load (legforge.numerics; LEGFORGE_KERNELS=native opts out).
+from legforge.numerics import pin  # noqa: E402
+
+pin()
+
 from legforge.api.hookspecs import hookimpl  # noqa: E402
 
 __version__ = "0.1.0"

@@ -59,6 +59,8 @@ def _config_problems(cls) -> list[str]:
 def _default_config(cls):
     if issubclass(cls, api.DesignParameter):
         return cls.Config(low=0.8, high=1.2, nominal=1.0)
+    if issubclass(cls, api.Constraint):  # a constraint has no default bounds
+        return cls.Config(min=-1e9, max=1e9)
     return cls.Config()
 
 
@@ -309,6 +311,25 @@ def _check_trainer(cls, config, robot):
     return []
 
 
+def _check_constraint(cls, config, robot):
+    """A finite value at the robot's nominal design, and the margin its bounds imply."""
+    from legforge.sim.builders import robot_dims
+    from legforge.sim.constraints import build
+    from legforge.sim.factory import ModelFactory
+
+    bot = _default_robot(robot)
+    _, dims = robot_dims(bot.name)
+    built = build(ModelFactory(bot, dims, ground=None), [d.nominal for d in dims])
+    constraint = cls(config)
+    value = float(constraint.value(built))
+    if not np.isfinite(value):
+        return [f"value() at the nominal design must be finite, got {value}"]
+    tight = cls(cls.Config(max=value - 1.0))
+    if abs(tight.margin(built) + 1.0) > 1e-9 or constraint.name not in constraint.label:
+        return ["margin() must be max - value for a max bound (keep Constraint.margin)"]
+    return []
+
+
 CHECKS = {
     "robots": _check_robot,
     "design_parameters": _check_design_parameter,
@@ -317,6 +338,7 @@ CHECKS = {
     "optimizers": _check_optimizer,
     "executors": _check_executor,
     "trainers": _check_trainer,
+    "constraints": _check_constraint,
 }
 
 

@@ -5,6 +5,8 @@ from pathlib import Path
 import pytest
 import yaml
 
+import legforge  # noqa: F401  (first: it pins the numeric path before torch loads)
+
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 

@@ -6,6 +6,7 @@ machine: elapsed times and ETAs, the run folder's path, line wrapping.
 
 import os
 import re
+import warnings
 
 from .conftest import EXAMPLES, ROOT, VALID, run_cli
 
@@ -26,14 +27,52 @@ def normalise(text: str, run_dir: str = "") -> str:
     return " ".join(text.split())
 
 
+# The README's quickstart block was printed under the default numeric path (kernels pinned
+# to AVX2, fp32) on a CPU without AVX-512. Where this machine computes the same way it must
+# be equal to the digit. Elsewhere (LEGFORGE_KERNELS=native, a CPU with AVX-512 whose
+# pinned path is expected, not yet measured, to agree) every line must have the README's
+# form and the answer lie within what a different numeric path was measured to move it
+# (up to 0.105 in a scale and 4% in a cost: RELIABILITY.md, "Same seed, same answer"),
+# with room to spare: 0.15 and 10%.
+DESIGN_TOLERANCE = 0.15
+COST_TOLERANCE = 0.10
+
+
+def answer(text: str) -> tuple[list[float], float, float]:
+    """The best design, its cost and the nominal design's cost, as the summary prints them."""
+    design = re.search(r"best design: (.*?)\n", text).group(1)
+    costs = re.search(r"C_v: ([\d.]+) \(nominal design ([\d.]+);", " ".join(text.split()))
+    return [float(v) for v in re.findall(r"= ([\d.]+)", design)], *map(float, costs.groups())
+
+
+def computes_as_the_readme() -> bool:
+    from legforge.numerics import cpu_flags, pin
+
+    return pin()["pinned"] and "avx512f" not in cpu_flags()
+
+
 def test_readme_quickstart_output_is_what_the_quickstart_prints(tmp_path):
     out = tmp_path / "quickstart"
     wide = {**os.environ, "COLUMNS": "400"}  # no wrapping inside the (long) temporary path
     r = run_cli("run", EXAMPLES / "quickstart.yaml", "--out", out, env=wide, timeout=900)
     assert r.returncode == 0, r.stderr
     shown = block_after("Its real output")
-    assert normalise(r.stdout, str(out)) == normalise(shown, "/root/legforge-runs/quickstart"), (
-        "README's quickstart block is stale; paste the new output:\n" + r.stdout
+    got, want = normalise(r.stdout, str(out)), normalise(shown, "/root/legforge-runs/quickstart")
+    if got == want:
+        return
+    stale = "README's quickstart block is stale; paste the new output:\n" + r.stdout
+    assert not computes_as_the_readme(), stale
+    digits = re.compile(r"\d+(\.\d+)?")
+    assert digits.sub("#", got) == digits.sub("#", want), stale  # the same lines, in form
+    (design, best, nominal), (design0, best0, nominal0) = answer(r.stdout), answer(shown)
+    assert max(abs(a - b) for a, b in zip(design, design0, strict=True)) <= DESIGN_TOLERANCE
+    assert abs(best - best0) <= COST_TOLERANCE * best0
+    assert abs(nominal - nominal0) <= COST_TOLERANCE * nominal0
+    warnings.warn(
+        f"the quickstart's digits differ from the README's on this machine (best design "
+        f"{design} against {design0}, C_v {best} against {best0}, nominal {nominal} against "
+        f"{nominal0}), within the tolerance a different numeric path was measured to cause",
+        stacklevel=1,
     )
 
 

@@ -4,6 +4,7 @@ Plugin authors import from here (``from legforge.api import Robot, Terrain, ...`
 from ``legforge`` itself (``hookimpl``); nothing else in legforge is a plugin's concern.
 """
 
+from legforge.api.constraints import INFEASIBLE_COST, BuiltDesign, Constraint, ConstraintConfig
 from legforge.api.contracts import (
     Executor,
     Objective,
@@ -18,10 +19,14 @@ from legforge.api.plugin import Plugin, PluginConfig
 from legforge.api.robot import DesignDefault, DesignParameter, DesignParameterConfig, Leg, Robot
 
 __all__ = [
+    "BuiltDesign",
+    "Constraint",
+    "ConstraintConfig",
     "DesignDefault",
     "DesignParameter",
     "DesignParameterConfig",
     "Executor",
+    "INFEASIBLE_COST",
     "Leg",
     "ExperimentError",
     "Objective",

@@ -79,6 +79,13 @@ class Optimizer(Plugin):
     ``choices[i]`` is None for a continuous parameter, else its allowed values (sorted);
     ``ask`` proposes only those for it. With ``multi_objective`` a ``tell`` may carry a
     vector of costs per design (several objectives; lower is better in each).
+
+    ``violation(design)`` (None without constraints) is 0 for a design that meets the
+    experiment's constraints and grows with how far it breaks them; it reads the compiled
+    model only, so an optimiser may call it often to keep its proposals feasible (resample,
+    repair). A proposal that is still infeasible is not simulated: legforge tells it back
+    with ``INFEASIBLE_COST * (1 + violation)``. ``violation`` is not pickled with the
+    optimiser.
     """
 
     Config: ClassVar[type[PluginConfig]] = OptimizerConfig
@@ -94,13 +101,20 @@ class Optimizer(Plugin):
         nominal: Sequence[float] = (),
         seed: int = 0,
         choices: Sequence[Sequence[float] | None] | None = None,
+        violation: Callable[[np.ndarray], float] | None = None,
     ):
         super().__init__(config)
+        self.violation = violation
         self.low = np.asarray(low, dtype=float)
         self.high = np.asarray(high, dtype=float)
         self.nominal = np.asarray(nominal, dtype=float)
         self.seed = seed
         self.choices = list(choices) if choices is not None else [None] * len(self.low)
+
+    def __getstate__(self) -> dict:
+        state = super().__getstate__()
+        state["violation"] = None  # a closure over compiled models: rebuilt by the caller
+        return state
 
     @abc.abstractmethod
     def ask(self) -> list[np.ndarray]:

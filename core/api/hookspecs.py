@@ -52,5 +52,10 @@ def register_executors(register):
 
 
 @hookspec
+def register_constraints(register):
+    """Register design constraints (subclasses of ``legforge.api.Constraint``)."""
+
+
+@hookspec
 def register_trainers(register):
     """Register training algorithms (subclasses of ``legforge.api.TrainingAlgorithm``)."""

@@ -31,6 +31,7 @@ KINDS: dict[str, tuple[str, type[api.Plugin], str]] = {
     "objectives": ("register_objectives", api.Objective, "objective"),
     "optimizers": ("register_optimizers", api.Optimizer, "optimizer"),
     "executors": ("register_executors", api.Executor, "executor"),
+    "constraints": ("register_constraints", api.Constraint, "constraint"),
     "trainers": ("register_trainers", api.TrainingAlgorithm, "training algorithm"),
 }
 

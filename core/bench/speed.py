@@ -236,6 +236,7 @@ def bench_optimize(
             "total": floor_sim + first["per_candidate_split_s"]["update"],
         },
         "ppo_update_share": first["per_candidate_split_s"]["update"] / first["per_candidate_s"],
+        "costs": first["costs"],
         "variants": [{k: v for k, v in m.items() if k != "policy"} for m in measured]
         if len(measured) > 1
         else None,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import sys
+import warnings
 from pathlib import Path
 
 import typer
@@ -21,6 +22,20 @@ app = typer.Typer(
 )
 console = Console()
 err_console = Console(stderr=True)
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    """legforge's own warnings as one plain paragraph on stderr; others as Python shows them."""
+    from legforge.runs.provenance import NumericPathWarning
+
+    if issubclass(category, NumericPathWarning):
+        err_console.print(f"[bold yellow]warning:[/] {escape(str(message))}", highlight=False)
+    else:
+        _python_show_warning(message, category, filename, lineno, file, line)
+
+
+_python_show_warning = warnings.showwarning
+warnings.showwarning = _show_warning
 
 
 def fail(exc: UserError) -> None:

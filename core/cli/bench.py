@@ -282,3 +282,45 @@ def bench_learn_cmd(
             ),
             highlight=False,
         )
+
+
+@bench_app.command("numerics")
+def bench_numerics_cmd(
+    file: Path = typer.Argument(..., help="Experiment file (its protocol is measured)."),
+    policy: str = typer.Option(None, help="Meta-policy (default: the file's policy:)."),
+    population: int = typer.Option(8, help="Candidates in each measured generation."),
+    repeats: int = typer.Option(3, help="Processes per path (the median is reported)."),
+    paths: str = typer.Option(
+        "pinned fp32,native fp32,native bf16",
+        help="Numeric paths, comma-separated (also: native fp32 1 thread).",
+    ),
+    as_json: bool = typer.Option(False, "--json", help="Print JSON."),
+):
+    """Speed and costs of the numeric paths (kernels pinned to AVX2 or native; fp32 or
+    bf16 adaptation), each in its own process, on the same designs and seed."""
+    from legforge.bench.numerics import bench_numerics
+    from legforge.runs.provenance import cpu_model
+
+    experiment_file(file)  # a clear error for a bad file, before any process starts
+
+    def show(r, path, m):
+        if not as_json:
+            console.print(f"repeat {r}, {path}: {m['per_candidate_s']:.2f} s per candidate")
+
+    try:
+        chosen = tuple(p.strip() for p in paths.split(",") if p.strip())
+        result = bench_numerics(file, policy, population, repeats, chosen, show)
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(result, indent=2))
+        return
+    console.print(f"on {cpu_model()}, {population} candidates, median of {repeats}:")
+    for row in result["paths"]:
+        same = "repeatable" if row["repeatable"] else "NOT repeatable"
+        console.print(
+            f"{row['path']}: {row['per_candidate_s']:.2f} s per candidate "
+            f"({row['speed_vs_first']:.2f}x the first; PPO update {row['update_s']:.2f} s), "
+            f"{same}, costs within {row['cost_change_vs_first']:.1e} of the first",
+            highlight=False,
+        )

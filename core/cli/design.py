@@ -45,6 +45,20 @@ def _print_summary(summary: dict, run_dir: Path) -> None:
         f"{summary['evaluations']} evaluations; results and plots in {run_dir}",
         highlight=False,
     )
+    for c in summary.get("constraints", []):
+        unit = f" {c['unit']}" if c["unit"] else ""
+        console.print(
+            f"constraint {c['constraint']}: {c['value']:.4g}{unit} at the best design (margin "
+            f"{c['margin']:+.3g}{unit}, {'binds' if c['binds'] else 'slack'})",
+            highlight=False,
+        )
+    if summary.get("constraints"):
+        nominal = "meets" if summary["nominal_feasible"] else "breaks"
+        console.print(
+            f"{summary['infeasible_evaluations']} proposals broke a constraint and were not "
+            f"simulated; the nominal design {nominal} the constraints",
+            highlight=False,
+        )
 
 
 def _optimize(file: Path, policy, out, resume) -> tuple[Path, dict]:
@@ -126,11 +140,21 @@ def costmap(
     except UserError as exc:
         fail(exc)
     for name in data["objectives"]:
-        values = np.array(data["costs"][name])
-        iy, ix = np.unravel_index(np.argmin(values), values.shape)
+        values = np.array(data["costs"][name], dtype=float)  # null (not scored) -> NaN
+        if np.isnan(values).all():
+            console.print(f"{name}: no design of the grid was scored")
+            continue
+        iy, ix = np.unravel_index(np.nanargmin(values), values.shape)
         console.print(
-            f"{name}: lowest {values.min():.4g} at {data['names'][0]} = "
+            f"{name}: lowest {np.nanmin(values):.4g} at {data['names'][0]} = "
             f"{data['axes'][0][ix]:.3f}, {data['names'][1]} = {data['axes'][1][iy]:.3f}",
+            highlight=False,
+        )
+    for label, grid_margins in data.get("margins", {}).items():
+        m = np.array(grid_margins)
+        console.print(
+            f"constraint {label}: met at {int((m >= 0).sum())} of {m.size} cells (margins "
+            f"{m.min():+.3g} to {m.max():+.3g}); the others are masked, not simulated",
             highlight=False,
         )
     console.print(f"plots: {', '.join(result['plots'])}")
@@ -158,7 +182,31 @@ def report(
                 str(i), *(f"{v:.3f}" for v in r["design"]), f"{r['cost']:.4g}", str(r["generation"])
             )
         console.print(table)
+    _print_provenance(result["provenance"])
     console.print(f"plots: {', '.join(result['plots'])}")
+
+
+def _print_provenance(record: dict | None) -> None:
+    """Where the run was computed (run.json), and every resume that computed differently."""
+    from legforge.runs.provenance import differences
+
+    if not record or not record.get("started"):
+        console.print("computed on: not recorded (the run predates run.json)")
+        return
+    p = record["started"]
+    v = p.get("versions", {})
+    console.print(
+        f"computed on: {p['cpu']} ({p['cpu_count']} CPUs; {' '.join(p['isa'])}); kernels "
+        f"{p['kernels']}, torch {p['torch_capability']}; precision adaptation "
+        f"{p.get('adaptation_precision', '-')}, training {p.get('training_precision', '-')}; "
+        f"torch threads {p['torch_threads']}, scoring {p['scoring_torch_threads']}\n"
+        f"versions: " + ", ".join(f"{k} {x}" for k, x in v.items()),
+        highlight=False,
+    )
+    for i, later in enumerate(record.get("resumed") or [], 1):
+        diff = differences(p, later)
+        said = "; ".join(diff) if diff else "same numeric path"
+        console.print(f"resume {i} on {later['cpu']}: {said}", highlight=False)
 
 
 @app.command()

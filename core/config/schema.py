@@ -60,8 +60,9 @@ class TrainingConfig(Section):
         "fp32",
         description="Training's PPO update arithmetic (meta-training's inner loops included): "
         "fp32, bf16 autocast (rsl-rl's mixed precision; fp32 master weights), or auto: bf16 "
-        "where the device computes it in hardware (CPUs with AMX or AVX-512 bf16, CUDA GPUs "
-        "with bf16). Scoring's adaptation has its own, adaptation.precision.",
+        "where the device computes it in hardware (CPUs with AMX or AVX-512 bf16 under "
+        "LEGFORGE_KERNELS=native, CUDA GPUs with bf16). Scoring's adaptation has its own, "
+        "adaptation.precision.",
     )
     commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
     checkpoint_every: int = Field(50, ge=1, description="Iterations between checkpoints.")
@@ -86,11 +87,13 @@ class AdaptationConfig(Section):
     )
     learning_rate: float = Field(5e-4, gt=0, description="Adam step size.")
     precision: Literal["fp32", "bf16", "auto"] = Field(
-        "auto",
+        "fp32",
         description="The adaptation's PPO update arithmetic (optimisation, evaluate --adapt, "
-        "compare, export): fp32, bf16 autocast (fp32 master weights), or auto: bf16 where the "
-        "device computes it in hardware (CPUs with AMX or AVX-512 bf16, CUDA GPUs with bf16), "
-        "else fp32. Costs differ from fp32's by float rounding (BENCHMARKS.md).",
+        "compare, export): fp32, the same costs on every x86-64 CPU; bf16 autocast (fp32 "
+        "master weights), faster where the CPU has AMX or AVX-512 bf16 and run with "
+        "LEGFORGE_KERNELS=native, with costs that depend on the machine; or auto: bf16 where "
+        "the device computes it in hardware with the kernels in effect, else fp32 "
+        "(RELIABILITY.md, BENCHMARKS.md).",
     )
     batched: Literal[True, False, "auto"] = Field(
         "auto",
@@ -345,6 +348,16 @@ def build_experiment_model(registry: Registry) -> type[ExperimentBase]:
                 union,
                 Field(default, validate_default=True, description=f"The {kind[:-1]} section."),
             )
+    constraint = _union(registry, "constraints")
+    fields["constraints"] = (
+        list[constraint] if constraint is not None else list[dict],
+        Field(
+            default_factory=list,
+            description="Budgets every design must meet, checked on its compiled model before "
+            "any simulation (e.g. [{type: standing_height, min: 0.5}, {type: total_mass, max: "
+            "45}]); an infeasible design is recorded with its margins and never simulated.",
+        ),
+    )
     fields["training"] = _training_field(registry)
     model = create_model("Experiment", __base__=ExperimentBase, **fields)
     model.registry = registry

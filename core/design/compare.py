@@ -19,12 +19,14 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
+from legforge import numerics
 from legforge.api.errors import UserError
 from legforge.config.schema import Experiment
 from legforge.learn.adaptation import Adapter, evaluate_policy
 from legforge.learn.policy import load_policy
 from legforge.learn.ppo import Learner, resolve_device
 from legforge.runs.atomic import atomic_write_bytes
+from legforge.runs.folder import RunFolder
 from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
@@ -146,6 +148,7 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None, resume: bool = Fa
             f"({ranges[0]} and {ranges[1]}); compare policies of one design space."
         )
     seeds = [exp.seed + s for s in range(cfg.seeds)]
+    numerics.fix_scoring_threads()
     factory = model_factory(exp, observed=ranges[0])
     axes, designs = compared_designs(factory.dims, cfg, exp.seed)
     settings = protocol(exp, meta, naive, specialised, designs)
@@ -159,6 +162,11 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None, resume: bool = Fa
             "score only the seeds it lacks, or another --out."
         )
     out_dir.mkdir(parents=True, exist_ok=True)
+    folder = RunFolder(out_dir)
+    if resume:
+        folder.record_resume(exp.model_dump(mode="json"))
+    else:
+        folder.record_start(exp.model_dump(mode="json"))
     step, total = (
         len(done) * (len(designs) + len(specialised)),
         len(seeds) * (len(designs) + len(specialised)),

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from legforge import numerics
 from legforge.api.registry import get_registry
 from legforge.config.schema import Experiment, experiment_model
 from legforge.learn.adaptation import adapt_together, make_learners
@@ -142,7 +143,8 @@ class EvaluatorSetup:
     """What a worker needs to score candidates, sent to it once: plain data only.
 
     Called in the worker with its CPU thread budget, it builds the evaluator (its model
-    factory compiles and keeps each design's models) and returns the task function.
+    factory compiles and keeps each design's models) and returns the task function. MuJoCo
+    gets the whole budget; torch a fixed count under pinned kernels (legforge.numerics).
     """
 
     experiment: dict
@@ -151,8 +153,7 @@ class EvaluatorSetup:
     observed: dict | None = None  # design name -> (low, high) the policy was trained over
 
     def __call__(self, threads: int = 0) -> EvaluateTask:
-        if threads:
-            torch.set_num_threads(threads)
+        numerics.fix_scoring_threads(threads)
         exp = experiment_model().model_validate(self.experiment)
         registry = get_registry()
         objectives = {o["type"]: registry.build("objectives", o) for o in self.objectives}

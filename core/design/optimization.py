@@ -23,7 +23,7 @@ from legforge.design.generation import EvaluatorSetup, split
 from legforge.design.pareto import cost_vector, hypervolume, non_dominated
 from legforge.learn.policy import load_policy
 from legforge.runs.folder import RunFolder
-from legforge.sim.builders import design_dims
+from legforge.sim.builders import design_constraints, design_dims
 
 
 @dataclass
@@ -44,9 +44,12 @@ def run_config(exp: Experiment) -> dict:
     return data
 
 
-def make_optimizer(exp: Experiment, registry=None):
+def make_optimizer(exp: Experiment, registry=None, constraints=None):
+    """The experiment's optimiser; with ``constraints`` (``DesignConstraints``) it is given
+    their violation to keep its proposals feasible."""
     registry = registry or get_registry()
     dims = design_dims(exp, registry)
+    violation = constraints.violation_of if constraints else None
     return registry.create(
         "optimizers",
         exp.optimizer,
@@ -55,6 +58,7 @@ def make_optimizer(exp: Experiment, registry=None):
         nominal=[d.nominal for d in dims],
         seed=exp.seed,
         choices=[d.choices for d in dims],
+        violation=violation,
     )
 
 
@@ -157,18 +161,21 @@ def optimize(
         config["policy"] = policy
     if resume and folder.has_run():
         folder.check_config(config)
+        folder.record_resume(config)
     setup, pol = _setup(exp, policy)  # refuses a policy that does not fit, before any file
+    constraints = design_constraints(exp)
+    constraints.check_space(exp.seed)  # a box with no feasible design: refused here
     if started is not None:
         started()
     if not (resume and folder.has_run()):  # a new run, or one killed before its config
         folder.create(config)
         folder.start_evaluations()
-    optimizer = make_optimizer(exp)
+    optimizer = make_optimizer(exp, constraints=constraints)
     recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}
     executor = _start(exp, setup)
     try:
         with folder.logging_to():
-            return _loop(exp, folder, optimizer, executor, pol, recorded, progress)
+            return _loop(exp, folder, optimizer, executor, pol, recorded, progress, constraints)
     except ReplayError:
         raise
     except UserError as exc:  # lost workers, a full disk: the run can go on from here
@@ -184,7 +191,9 @@ class ReplayError(UserError):
     """The recorded evaluations do not match what the optimiser asks now."""
 
 
-def _loop(exp: Experiment, folder, optimizer, executor, pol, recorded, progress) -> dict:
+def _loop(
+    exp: Experiment, folder, optimizer, executor, pol, recorded, progress, constraints
+) -> dict:
     start = time.perf_counter()
     generations = exp.optimizer.generations
     history: list[dict] = []
@@ -206,14 +215,22 @@ def _loop(exp: Experiment, folder, optimizer, executor, pol, recorded, progress)
                 )
         if not todo and first_new == g:
             first_new = g + 1  # replayed from the run folder
+        entry = {"seed": exp.seed, "names": exp.design_names}
+        margins = {i: constraints.margins(designs[i]) for i in todo} if constraints else {}
+        for i in [i for i in todo if any(m < 0 for m in margins.get(i, {}).values())]:
+            # infeasible: recorded with its margins and the penalty it is told, never simulated
+            recorded[(g, i)] = infeasible_record(exp, designs[i], margins[i], constraints)
+            recorded[(g, i)].update({"generation": g, "index": i, **entry})
+            folder.append_evaluation(recorded[(g, i)])
+            todo.remove(i)
         if todo:
             # one simulation batch per worker (a candidate's cost does not depend on its
             # batch); each result is recorded as it arrives
 
-            def record(k, res, g=g, first_new=first_new, todo=todo):
+            def record(k, res, g=g, first_new=first_new, todo=todo, margins=margins, entry=entry):
                 i = todo[k]
-                entry = {"generation": g, "index": i, "seed": exp.seed, "names": exp.design_names}
-                recorded[(g, i)] = {**entry, **res}
+                fit = {"feasible": True, "margins": margins[i]} if constraints else {}
+                recorded[(g, i)] = {"generation": g, "index": i, **entry, **res, **fit}
                 folder.append_evaluation(recorded[(g, i)])
                 if progress:
                     done = sum((g, j) in recorded for j in todo)
@@ -241,18 +258,43 @@ def _loop(exp: Experiment, folder, optimizer, executor, pol, recorded, progress)
                     first_new,
                 )
             )
-    summary = _summary(exp, folder, executor, history, pol)
+    summary = _summary(exp, folder, executor, history, pol, constraints)
     folder.write_json("summary.json", summary)
     return summary
 
 
-def _summary(exp: Experiment, folder, executor, history, policy) -> dict:
+def infeasible_record(exp: Experiment, design, margins: dict, constraints) -> dict:
+    """An evaluation line for a design that breaks a constraint: no rollouts, its margins,
+    and the penalty the optimiser is told."""
+    broken = [f"{label} (margin {m:+.4g})" for label, m in margins.items() if m < 0]
+    return {
+        "design": np.asarray(design, float).tolist(),
+        "cost": constraints.penalty(margins),
+        "costs": {n: None for n in exp.objective_names},
+        "reason": "infeasible: " + "; ".join(broken),
+        "feasible": False,
+        "margins": margins,
+        "metrics": {},
+        "wall_s": 0.0,
+    }
+
+
+def _summary(exp: Experiment, folder, executor, history, policy, constraints=None) -> dict:
     nominal = folder.read_json("nominal.json", derived=True)
     nominal_design = [d.nominal for d in exp.robot.design]
     if nominal is None or nominal["design"] != nominal_design:
+        # the reference: the robot as it is, scored whether or not it meets the constraints
         nominal = run_tasks(executor, [np.array(nominal_design)], exp.seed)[0]
         folder.write_json("nominal.json", nominal)
-    best = min(history, key=lambda r: r["cost"])
+    feasible = [r for r in history if r.get("feasible", True)]
+    if not feasible:
+        raise UserError(
+            f"none of the {len(history)} designs the optimiser proposed meets the constraints "
+            f"({', '.join(constraints.labels)}); every one is recorded in {folder.evaluations} "
+            "with its margins. Give the optimiser more generations, a larger population or a "
+            "smaller sigma, or loosen a constraint."
+        )
+    best = min(feasible, key=lambda r: r["cost"])
     improvement = (
         100.0 * (nominal["cost"] - best["cost"]) / nominal["cost"] if nominal["cost"] > 0 else None
     )
@@ -274,6 +316,10 @@ def _summary(exp: Experiment, folder, executor, history, policy) -> dict:
             "seed": exp.seed,
         },
     }
+    if constraints:
+        summary["constraints"] = constraints.binding(best["design"])
+        summary["nominal_feasible"] = constraints.feasible(nominal_design)
+        summary["infeasible_evaluations"] = len(history) - len(feasible)
     names = exp.objective_names
     if len(names) > 1:
         reference = cost_vector(nominal, names)
@@ -320,20 +366,29 @@ def costmap(
         for d, n in zip(dims, grid, strict=True)
     ]
     designs = [np.array([x, y]) for y in axes[1] for x in axes[0]]
+    constraints = design_constraints(exp, registry)
+    margins = [constraints.margins(d) for d in designs]
+    feasible = [all(m >= 0 for m in ms.values()) for ms in margins]
+    scored = [d for d, ok in zip(designs, feasible, strict=True) if ok]  # the rest: masked
     done = []
 
     def arrived(i, result):
         done.append(i)
         if progress:
-            progress(len(done), len(designs))
+            progress(len(done), len(scored))
 
     executor = _start(exp, setup)
     try:
-        results = run_tasks(executor, designs, exp.seed, arrived)
+        simulated = iter(run_tasks(executor, scored, exp.seed, arrived) if scored else [])
     finally:
         executor.close()
+    results = [
+        next(simulated) if ok else infeasible_record(exp, d, ms, constraints)
+        for d, ms, ok in zip(designs, margins, feasible, strict=True)
+    ]
     folder = RunFolder(run_dir)
     folder.path.mkdir(parents=True, exist_ok=True)
+    folder.record_start(exp.model_dump(mode="json"))
     data = {
         "names": [d.name for d in dims],
         "axes": [a.tolist() for a in axes],
@@ -348,5 +403,13 @@ def costmap(
         "reasons": {str(r["design"]): r["reason"] for r in results if r["reason"]},
         "nominal": [d.nominal for d in dims],
     }
+    if constraints:  # each constraint's margin per cell, rows as the costs'
+        data["margins"] = {
+            label: [
+                [ms[label] for ms in margins[k : k + len(axes[0])]]
+                for k in range(0, len(margins), len(axes[0]))
+            ]
+            for label in constraints.labels
+        }
     folder.write_json("costmap.json", data)
     return data

@@ -1,9 +1,10 @@
 """Several objectives at once: cost vectors, the Pareto front, its hypervolume.
 
 Every cost is minimised. A design that could not be scored carries the worst cost in
-every objective. The hypervolume is measured against a stated reference point, the
-nominal design's costs under the same protocol: the volume of cost space that the front
-dominates and the nominal design does not, so 0 means "no better than nominal".
+every objective; a design that breaks a constraint is on no front. The hypervolume is
+measured against a stated reference point, the nominal design's costs under the same
+protocol: the volume of cost space that the front dominates and the nominal design does
+not, so 0 means "no better than nominal".
 """
 
 from __future__ import annotations
@@ -15,7 +16,10 @@ from legforge.design.generation import WORST_COST
 
 
 def cost_vector(record: dict, names: list[str]) -> list[float]:
-    """A recorded evaluation's costs in ``names`` order (the worst where it has none)."""
+    """A recorded evaluation's costs in ``names`` order (the worst where it has none; an
+    infeasible design's penalty in every objective)."""
+    if record.get("feasible") is False:
+        return [record["cost"]] * len(names)
     if record.get("reason"):
         return [WORST_COST] * len(names)
     costs = record["costs"]
@@ -28,7 +32,9 @@ def dominates(a: np.ndarray, b: np.ndarray) -> bool:
 
 
 def non_dominated(records: list[dict], names: list[str]) -> list[dict]:
-    """The records no other record dominates (the first of equal cost vectors only)."""
+    """The feasible records no other record dominates (the first of equal cost vectors
+    only); an infeasible design is never on a front."""
+    records = [r for r in records if r.get("feasible", True)]
     vectors = [np.array(cost_vector(r, names)) for r in records]
     front = []
     for i, v in enumerate(vectors):

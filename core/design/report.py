@@ -44,6 +44,55 @@ def plot_costs(evaluations: list[dict], nominal_cost: float | None, path: Path, 
     return _save(fig, path)
 
 
+REGION_POINTS = 41  # grid points per axis on which a run's feasible region is drawn
+
+
+def draw_region(ax, region: dict | None) -> None:
+    """Hatch where a design breaks a constraint and draw each constraint's boundary
+    (``region``: ``axes`` (x, y) and ``margins``, label -> grid ``(len(y), len(x))``)."""
+    if not region or not region.get("margins"):
+        return
+    (x, y) = region["axes"]
+    grids = {k: np.asarray(v, dtype=float) for k, v in region["margins"].items()}
+    worst = np.min(np.stack(list(grids.values())), axis=0)
+    if worst.min() < 0:
+        ax.contourf(
+            x, y, (worst < 0).astype(float), levels=[0.5, 1.5], colors="none", hatches=["///"]
+        )
+    for (label, grid), colour in zip(grids.items(), ("r", "m", "c", "orange", "w"), strict=False):
+        if grid.min() < 0 < grid.max():
+            lines = ax.contour(x, y, grid, levels=[0.0], colors=colour, linewidths=1.5)
+            ax.clabel(lines, fmt={0.0: label}, fontsize=7)
+
+
+def feasible_region(folder: RunFolder, names: list[str]) -> dict | None:
+    """The margins of the run's constraints over its 2-D box (``draw_region``), from its
+    config.yaml; None where it has no constraints."""
+    import yaml
+
+    from legforge.config.schema import experiment_model
+    from legforge.sim.builders import design_constraints
+
+    try:
+        exp = experiment_model().model_validate(
+            yaml.safe_load((folder.path / "config.yaml").read_text())
+        )
+    except Exception:  # noqa: BLE001 - an older or damaged config: no region drawn
+        return None
+    constraints = design_constraints(exp)
+    if not constraints or len(names) != 2:
+        return None
+    axes = [np.linspace(e.low, e.high, REGION_POINTS) for e in exp.robot.design]
+    margins = [[constraints.margins([x, y]) for x in axes[0]] for y in axes[1]]
+    return {
+        "axes": [a.tolist() for a in axes],
+        "margins": {
+            label: [[cell[label] for cell in row] for row in margins]
+            for label in constraints.labels
+        },
+    }
+
+
 def plot_costmap(
     costmap: dict, name: str, path: Path, evaluations=None, best=None, nominal=None
 ) -> Path:
@@ -55,6 +104,7 @@ def plot_costmap(
         values, origin="lower", aspect="auto", cmap="viridis", extent=[x[0], x[-1], y[0], y[-1]]
     )
     fig.colorbar(im, ax=ax, label=name)
+    draw_region(ax, {"axes": costmap["axes"], "margins": costmap.get("margins")})
     if evaluations:
         pts = np.array([r["design"] for r in evaluations])
         ax.scatter(pts[:, 0], pts[:, 1], s=10, c="w", edgecolors="k", lw=0.3, label="evaluated")
@@ -70,13 +120,17 @@ def plot_costmap(
     return _save(fig, path)
 
 
-def plot_designs(evaluations, names, best, nominal, path: Path) -> Path:
+def plot_designs(evaluations, names, best, nominal, path: Path, region=None, infeasible=()):
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4.5), constrained_layout=True)
     pts = np.array([r["design"] for r in evaluations])
     costs = np.array([r["cost"] for r in evaluations])
     sc = ax.scatter(pts[:, 0], pts[:, 1], c=costs, cmap="viridis", s=18)
     fig.colorbar(sc, ax=ax, label="cost")
+    draw_region(ax, region)
+    if infeasible:
+        bad = np.array([r["design"] for r in infeasible])
+        ax.plot(bad[:, 0], bad[:, 1], "r+", ms=6, label="infeasible (not simulated)")
     ax.plot(*best, "r*", ms=16, label="best")
     ax.plot(*nominal, "kx", ms=10, mew=2, label="nominal")
     ax.set_xlabel(names[0])
@@ -120,6 +174,7 @@ def report(run_dir: Path, costmap_dir: Path | None = None) -> dict:
     evaluations = folder.read_evaluations()
     if not evaluations and costmap is None:
         raise UserError(f"{folder.path}: neither evaluations.jsonl nor costmap.json holds results.")
+    infeasible = [r for r in evaluations if r.get("feasible") is False]
     # a candidate that could not be scored carries the worst cost: plotted by its reason only
     evaluations = [r for r in evaluations if r["cost"] < WORST_COST] or evaluations
     if evaluations and summary is not None and len(summary.get("objectives", [])) == 2:
@@ -147,11 +202,26 @@ def report(run_dir: Path, costmap_dir: Path | None = None) -> dict:
                     )
                 )
             else:
+                region = feasible_region(folder, names) if summary.get("constraints") else None
                 plots.append(
-                    plot_designs(evaluations, names, best, nominal, folder.path / "designs.png")
+                    plot_designs(
+                        evaluations,
+                        names,
+                        best,
+                        nominal,
+                        folder.path / "designs.png",
+                        region,
+                        infeasible,
+                    )
                 )
     elif costmap is not None:
         for name in costmap["objectives"]:
             plots.append(plot_costmap(costmap, name, folder.path / f"costmap_{name}.png"))
     top = sorted(evaluations, key=lambda r: r["cost"])[:5]
-    return {"summary": summary, "top": top, "plots": [str(p) for p in plots], "costmap": costmap}
+    return {
+        "summary": summary,
+        "top": top,
+        "plots": [str(p) for p in plots],
+        "costmap": costmap,
+        "provenance": folder.read_json("run.json", derived=True),
+    }

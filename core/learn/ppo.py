@@ -16,28 +16,9 @@ import torch
 from rsl_rl.algorithms import PPO
 
 from legforge.learn.rollout import Cohort, Stats, Timing
+from legforge.numerics import bf16_is_fast, resolve_device, resolve_precision
 
-
-def resolve_device(name: str) -> str:
-    """``auto``: CUDA where present, else the CPU (the tested path)."""
-    if name == "auto":
-        return "cuda" if torch.cuda.is_available() else "cpu"
-    return name
-
-
-def bf16_is_fast(device: str) -> bool:
-    """Whether bf16 arithmetic has hardware support on ``device``: a CUDA GPU with bf16, or
-    a CPU with AMX tiles or AVX-512 bf16 (elsewhere bf16 is emulated and slower)."""
-    if torch.device(device).type == "cuda":
-        return torch.cuda.is_bf16_supported()
-    return torch.cpu._is_amx_tile_supported() or torch.cpu._is_avx512_bf16_supported()
-
-
-def resolve_precision(precision: str, device: str) -> str:
-    """``auto``: bf16 where ``device`` computes it in hardware, else fp32."""
-    if precision == "auto":
-        return "bf16" if bf16_is_fast(device) else "fp32"
-    return precision
+__all__ = ["bf16_is_fast", "resolve_device", "resolve_precision"]  # kept importable here
 
 
 def ppo_config(

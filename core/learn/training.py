@@ -280,6 +280,7 @@ def train(
         folder.create(exp.model_dump(mode="json"))
     else:  # a resume may extend the budget: record the file it ran with
         folder.write_config(exp.model_dump(mode="json"))
+        folder.record_resume(exp.model_dump(mode="json"))
     if started is not None:
         started()
     from torch.utils.tensorboard import SummaryWriter

@@ -1,5 +1,6 @@
 """A run folder, for every job (training, optimisation, cost map, comparison): its name,
-the resolved config, the resume check, and the files each job keeps there.
+the resolved config, where it was computed (``run.json``: CPU, numeric path, versions), the
+resume check, and the files each job keeps there.
 
 Every file is written atomically (temporary file, then rename), and evaluation lines
 are appended and synced one by one, so a run killed at any moment keeps every
@@ -19,6 +20,7 @@ from pathlib import Path
 import yaml
 
 from legforge.api.errors import UserError
+from legforge.runs import provenance
 from legforge.runs.atomic import atomic_write_bytes
 
 
@@ -69,6 +71,22 @@ class RunFolder:
         except OSError as exc:
             raise UserError(f"cannot write the run folder {self.path}: {exc.strerror}.") from None
         self.write_config(config)
+        self.record_start(config)
+
+    def record_start(self, config: dict) -> None:
+        """``run.json``: where this run starts computing (``provenance.collect``)."""
+        self.write_json("run.json", {"started": provenance.collect(config), "resumed": []})
+
+    def record_resume(self, config: dict) -> list[str]:
+        """Add this machine's provenance to ``run.json`` and warn where its numeric path
+        differs from the run's start (``provenance.NumericPathWarning``); returns what
+        differs. A folder from before ``run.json`` existed gets one, marked so."""
+        now = provenance.collect(config)
+        saved = self.read_json("run.json", derived=True) or {"started": None, "resumed": []}
+        diff = provenance.warn_if_different(str(self.path), saved.get("started"), now)
+        saved.setdefault("resumed", []).append(now)
+        self.write_json("run.json", saved)
+        return diff
 
     @contextlib.contextmanager
     def logging_to(self):

@@ -73,3 +73,13 @@ def model_factory(
     robot = registry.create("robots", exp.robot)
     dims = design_dims(exp, registry, observed)
     return ModelFactory(robot, dims, terrain_field(exp, registry, **ground))
+
+
+def design_constraints(exp: Experiment, registry: Registry | None = None):
+    """The experiment's constraints over its design space (models on no ground)."""
+    from legforge.sim.constraints import DesignConstraints
+
+    registry = registry or get_registry()
+    robot = registry.create("robots", exp.robot)
+    factory = ModelFactory(robot, design_dims(exp, registry), ground=None)
+    return DesignConstraints(factory, [registry.create("constraints", c) for c in exp.constraints])

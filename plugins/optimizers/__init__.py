@@ -3,9 +3,13 @@
 Candidates are searched in the design box scaled to [-1, 1]; the nominal design is
 the starting point. Designs handed out and taken back are in the user's units. A
 catalogue parameter (``choices``) is nevergrad's ordered ``TransitionChoice``, so only its
-values are proposed. Several objectives go to nevergrad's multi-objective mode: ``tell``
-takes the vector of costs, which nevergrad turns into a hypervolume-based pseudo-loss for
-the optimiser (CMA-ES among them) and keeps the Pareto front of.
+values are proposed. Under constraints a proposal that breaks them is repaired onto the
+boundary toward the best feasible design so far (told the repaired design's cost, so that
+an optimum on the boundary is reached), or, before any feasible design is known, drawn
+again (up to ``RESAMPLES`` times), each one set aside told its penalty. Several
+objectives go to nevergrad's multi-objective mode: ``tell`` takes the vector of costs,
+which nevergrad turns into a hypervolume-based pseudo-loss for the optimiser (CMA-ES among
+them) and keeps the Pareto front of.
 """
 
 from __future__ import annotations
@@ -18,7 +22,10 @@ import numpy as np
 from pydantic import Field
 
 from legforge import hookimpl
-from legforge.api import Optimizer, OptimizerConfig
+from legforge.api import INFEASIBLE_COST, Optimizer, OptimizerConfig
+
+RESAMPLES = 50  # proposals drawn per slot, at most, before an infeasible one is handed out
+REPAIR_STEPS = 20  # bisection steps of a repair: to 1e-6 of the segment
 
 
 class _Nevergrad(Optimizer):
@@ -79,21 +86,69 @@ class _Nevergrad(Optimizer):
         return self.low + (np.clip(u, -1.0, 1.0) + 1.0) * 0.5 * (self.high - self.low)
 
     def ask(self):
-        self._asked = [self._opt.ask() for _ in range(self.config.population)]
-        return [self._design(c.value) for c in self._asked]
+        self._asked, self._discarded, designs = [], [], []
+        for _ in range(self.config.population):
+            cand = self._opt.ask()
+            design = self._design(cand.value)
+            if self.violation is not None and self.violation(design) > 0:
+                cand, design = self._feasible(cand, design)
+            self._asked.append(cand)
+            designs.append(design)
+        return designs
+
+    def _feasible(self, cand, design):
+        """A proposal that breaks the constraints, made feasible: repaired onto the
+        boundary between it and the best feasible design so far (the candidate is told the
+        repaired design's cost, so the search learns that the boundary is where to go), or,
+        with no feasible design known yet or a catalogue in the space, drawn again up to
+        RESAMPLES times, each one set aside told its penalty with the generation."""
+        anchor = self._anchor()
+        if anchor is not None and all(c is None for c in self.choices):
+            return cand, repair(design, anchor, self.violation)
+        for _ in range(RESAMPLES):
+            self._discarded.append((cand, self.violation(design)))
+            cand = self._opt.ask()
+            design = self._design(cand.value)
+            if self.violation(design) <= 0:
+                break
+        return cand, design
+
+    def _anchor(self):
+        """The best feasible design told so far, else the nominal design if feasible."""
+        if self._best[0] < INFEASIBLE_COST:
+            return self._best[1]
+        return self.nominal if self.violation(self.nominal) <= 0 else None
 
     def tell(self, designs, costs):
         if len(costs) != len(self._asked):
             raise ValueError(f"told {len(costs)} costs for {len(self._asked)} asked designs")
+        size = 1
         for cand, design, cost in zip(self._asked, designs, costs, strict=True):
             vector = np.atleast_1d(np.asarray(cost, dtype=float))
+            size = vector.size
             self._opt.tell(cand, float(vector[0]) if vector.size == 1 else vector.tolist())
             if vector[0] < self._best[0]:  # the first objective's best (recommend)
                 self._best = (float(vector[0]), np.asarray(design, float))
-        self._asked = []
+        for cand, broken in getattr(self, "_discarded", []):
+            penalty = INFEASIBLE_COST * (1.0 + broken)
+            self._opt.tell(cand, penalty if size == 1 else [penalty] * size)
+        self._asked, self._discarded = [], []
 
     def recommend(self):
         return self._best[1].copy()
+
+
+def repair(design: np.ndarray, anchor: np.ndarray, violation, steps: int = REPAIR_STEPS):
+    """The feasible point nearest ``design`` on the segment to the feasible ``anchor``
+    (bisection on the constraints' violation, to 2^-steps of the segment)."""
+    inside, outside = 1.0, 0.0  # fractions of the way from design to anchor
+    for _ in range(steps):
+        middle = 0.5 * (inside + outside)
+        if violation(design + middle * (anchor - design)) <= 0:
+            inside = middle
+        else:
+            outside = middle
+    return design + inside * (anchor - design)
 
 
 class CMAESConfig(OptimizerConfig):

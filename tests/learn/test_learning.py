@@ -573,7 +573,7 @@ def test_adaptation_runs_under_its_own_precision(tiny, precision):
 
     adaptation = {"updates": 1, "steps_per_env": 4, "num_envs": 4, "precision": precision}
     _, exp = tiny(training={"type": "naive", "precision": "fp32"}, adaptation=adaptation)
-    assert tiny(training={"type": "naive"})[1].adaptation.precision == "auto"  # the default
+    assert tiny(training={"type": "naive"})[1].adaptation.precision == "fp32"  # the default
     adapter = Adapter(model_factory(exp), exp.training, exp.adaptation, exp.evaluation.commands)
     bf16 = precision == "bf16" or (precision == "auto" and bf16_is_fast("cpu"))
     assert adapter.learner.alg.use_mixed_precision is bf16  # training's fp32 does not apply
