@@ -69,7 +69,7 @@ def costmap(
     progress=None,
 ) -> dict:
     """Every design of a grid scored for several objectives; ``costmap.json``'s contents."""
-    from legforge.design.optimization import costmap as run
+    from legforge.design.costmap import costmap as run
 
     exp = _experiment(exp)
     run_dir = _run_dir(exp, "costmap", out)

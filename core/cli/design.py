@@ -45,6 +45,7 @@ def _print_summary(summary: dict, run_dir: Path) -> None:
         f"{summary['evaluations']} evaluations; results and plots in {run_dir}",
         highlight=False,
     )
+    _print_verdict(summary)
     for c in summary.get("constraints", []):
         unit = f" {c['unit']}" if c["unit"] else ""
         console.print(
@@ -57,6 +58,37 @@ def _print_summary(summary: dict, run_dir: Path) -> None:
         console.print(
             f"{summary['infeasible_evaluations']} proposals broke a constraint and were not "
             f"simulated; the nominal design {nominal} the constraints",
+            highlight=False,
+        )
+
+
+def _print_verdict(summary: dict) -> None:
+    v = summary.get("verdict")
+    if not v:
+        return
+    name, imp = summary["objective"], v["improvement_percent"]
+    seeds = len(v["seeds"])
+    if seeds < 2:
+        said = f"improvement {imp['mean']:.1f}% (one seed: no interval)"
+    else:
+        said = (
+            f"improvement {imp['mean']:.1f}% (95% interval {imp['low']:.1f}% to {imp['high']:.1f}%)"
+        )
+    console.print(
+        f"verdict on {seeds} fresh seeds: {name} {v['best_mean']:.4g} against the nominal "
+        f"design's {v['nominal_mean']:.4g}, {said}"
+        + ("" if v["established"] else "; the improvement is not established"),
+        highlight=False,
+    )
+    for r in v["runners_up"]:
+        d, more = r["design"], r["more_than_best"]
+        where = ", ".join(f"{x:.3f}" for x in d)
+        gap = f"{more['mean']:+.3g}" + (
+            f" (95% interval {more['low']:+.3g} to {more['high']:+.3g})" if seeds > 1 else ""
+        )
+        console.print(
+            f"runner-up ({where}): {name} {r['mean']:.4g}, {gap} against the best: "
+            + ("the best is ahead beyond the interval" if r["separable"] else "not separable"),
             highlight=False,
         )
 
@@ -111,7 +143,7 @@ def costmap(
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
 ):
     """Score every design of a grid for several objectives in one batch evaluation."""
-    from legforge.design.optimization import costmap as run_costmap
+    from legforge.design.costmap import costmap as run_costmap
     from legforge.design.report import report as make_report
     from legforge.runs.folder import RunFolder
 

@@ -10,7 +10,8 @@ from pydantic import BaseModel, ValidationError
 
 from legforge.api.errors import ExperimentError
 from legforge.api.registry import Registry, did_you_mean
-from legforge.config.schema import ExperimentBase, experiment_model, migrate
+from legforge.config.legacy import migrate
+from legforge.config.schema import ExperimentBase, experiment_model
 
 MAX_ERRORS = 5
 

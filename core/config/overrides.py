@@ -14,7 +14,8 @@ from pydantic import ValidationError
 
 from legforge.api.errors import UserError
 from legforge.api.registry import did_you_mean
-from legforge.config.schema import LEGACY_MODES, Experiment, TrainingConfig, experiment_model
+from legforge.config.legacy import LEGACY_MODES
+from legforge.config.schema import Experiment, TrainingConfig, experiment_model
 
 
 def override(exp: Experiment, changes: dict[str, Any], where: str) -> Experiment:

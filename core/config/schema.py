@@ -14,6 +14,7 @@ from pydantic import BaseModel, Field, create_model, model_validator
 
 from legforge.api.registry import Registry, get_registry
 from legforge.config.environment import CommandRanges, EnvironmentConfig, Section
+from legforge.config.legacy import DEFAULT_TRAINER, migrate
 
 
 class TrainingConfig(Section):
@@ -119,6 +120,16 @@ class EvaluationConfig(Section):
         description="Scoring transitions per environment (on the adaptation's environments).",
     )
     commands: CommandRanges = Field(default_factory=CommandRanges, description="Command ranges.")
+    verify_seeds: int = Field(
+        8,
+        ge=0,
+        description="The verdict: the best, nominal and runner-up designs scored again on this "
+        "many fresh seeds (never the optimiser's), the improvement with a 95% interval paired "
+        "by seed; 0: no verdict. One seed gives no interval.",
+    )
+    runners_up: int = Field(
+        1, ge=0, description="Distinct next-best designs the verdict scores beside the best."
+    )
 
 
 class CompareConfig(Section):
@@ -276,28 +287,6 @@ def _with_choices(entry: dict, default) -> dict:
     return {**entry, "nominal": min(numbers, key=lambda c: abs(c - default.nominal))}
 
 
-LEGACY_MODES = {"specialised": "specialised", "naive": "naive", "meta": "fomaml"}
-
-
-DEFAULT_TRAINER = "fomaml"
-
-
-def migrate(data: Any) -> Any:
-    """``data`` with its training section in today's form: a legacy section (``mode``,
-    ``meta``) translated, and a section without ``type`` given the default algorithm."""
-    training = data.get("training") if isinstance(data, dict) else None
-    if not isinstance(training, dict) or "type" in training:
-        return data
-    training = dict(training)
-    mode = training.pop("mode", "meta")
-    meta = training.pop("meta", None)
-    training["type"] = LEGACY_MODES.get(mode, mode) if isinstance(mode, str) else mode
-    # a naive or specialised run of old stored the (unused) MAML defaults: dropped
-    if training["type"] == "fomaml" and isinstance(meta, dict):
-        training.update({k: v for k, v in meta.items() if k != "first_order"})
-    return {**data, "training": training}
-
-
 def _section(info, extra: dict[str, Any] | None = None) -> type[BaseModel]:
     """The plugin's Config with ``type: Literal[name]`` (and ``extra`` fields) added."""
     fields = {
@@ -314,6 +303,13 @@ def _union(registry: Registry, kind: str, extra: dict[str, Any] | None = None):
     if not models:
         return None
     return Annotated[Union[tuple(models)], Field(discriminator="type")]  # noqa: UP007
+
+
+CONSTRAINTS_DOC = (
+    "Budgets every design must meet, read off its compiled model before any simulation "
+    "(e.g. [{type: standing_height, min: 0.5}, {type: total_mass, max: 45}]); an infeasible "
+    "design is recorded with its margins and never simulated."
+)
 
 
 def build_experiment_model(registry: Registry) -> type[ExperimentBase]:
@@ -351,12 +347,7 @@ def build_experiment_model(registry: Registry) -> type[ExperimentBase]:
     constraint = _union(registry, "constraints")
     fields["constraints"] = (
         list[constraint] if constraint is not None else list[dict],
-        Field(
-            default_factory=list,
-            description="Budgets every design must meet, checked on its compiled model before "
-            "any simulation (e.g. [{type: standing_height, min: 0.5}, {type: total_mass, max: "
-            "45}]); an infeasible design is recorded with its margins and never simulated.",
-        ),
+        Field(default_factory=list, description=CONSTRAINTS_DOC),
     )
     fields["training"] = _training_field(registry)
     model = create_model("Experiment", __base__=ExperimentBase, **fields)

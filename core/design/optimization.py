@@ -21,6 +21,7 @@ from legforge.config.overrides import override
 from legforge.config.schema import Experiment
 from legforge.design.generation import EvaluatorSetup, split
 from legforge.design.pareto import cost_vector, hypervolume, non_dominated
+from legforge.design.verdict import runners_up, verdict, verify_seeds
 from legforge.learn.policy import load_policy
 from legforge.runs.folder import RunFolder
 from legforge.sim.builders import design_constraints, design_dims
@@ -259,8 +260,34 @@ def _loop(
                 )
             )
     summary = _summary(exp, folder, executor, history, pol, constraints)
+    if exp.evaluation.verify_seeds:
+        summary["verdict"] = _verdict(exp, folder, executor, summary, history)
     folder.write_json("summary.json", summary)
     return summary
+
+
+def _verdict(exp: Experiment, folder, executor, summary: dict, history: list[dict]) -> dict:
+    """The best, nominal and runner-up designs on fresh seeds (legforge.design.verdict);
+    a resumed run that finished keeps the verdict its summary holds for the same designs."""
+    names = exp.design_names
+    best = [summary["best_design"][n] for n in names]
+    nominal = [summary["nominal_design"][n] for n in names]
+    low, high = [e.low for e in exp.robot.design], [e.high for e in exp.robot.design]
+    others = runners_up(history, best, low, high, exp.evaluation.runners_up)
+    seeds = verify_seeds(exp.seed, exp.evaluation.verify_seeds)
+    old = (folder.read_json("summary.json", derived=True) or {}).get("verdict") or {}
+    same = [r["design"] for r in old.get("runners_up", [])] == others and old.get("seeds") == seeds
+    if same and old.get("best_design") == best and old.get("nominal_design") == nominal:
+        return old
+
+    def score(designs, seed):
+        return [r["cost"] for r in run_tasks(executor, [np.array(d) for d in designs], seed)]
+
+    return {
+        "best_design": best,
+        "nominal_design": nominal,
+        **verdict(score, best, nominal, others, seeds),
+    }
 
 
 def infeasible_record(exp: Experiment, design, margins: dict, constraints) -> dict:
@@ -341,75 +368,3 @@ def _summary(exp: Experiment, folder, executor, history, policy, constraints=Non
             for g in range(max(r["generation"] for r in history) + 1)
         ]
     return summary
-
-
-def costmap(
-    exp: Experiment,
-    run_dir: Path,
-    grid: tuple[int, int],
-    *,
-    policy: str | None = None,
-    objectives: list[str] | None = None,
-    progress=None,
-) -> dict:
-    """Score every design of a grid for several objectives at once (one set of rollouts)."""
-    registry = get_registry()
-    names = objectives or ["C_v", "C_tau", "C_p", "mcot", "torque", "power"]
-    for n in names:
-        registry.get("objectives", n)  # an unknown name fails here, before any work
-    setup, _ = _setup(exp, policy, objectives=[{"type": n} for n in names])
-    dims = design_dims(exp, registry)
-    if len(dims) != 2:
-        raise UserError("costmap needs a 2-D design space.")
-    axes = [  # a catalogue's axis is its choices
-        np.asarray(d.choices, float) if d.choices else np.linspace(d.low, d.high, n)
-        for d, n in zip(dims, grid, strict=True)
-    ]
-    designs = [np.array([x, y]) for y in axes[1] for x in axes[0]]
-    constraints = design_constraints(exp, registry)
-    margins = [constraints.margins(d) for d in designs]
-    feasible = [all(m >= 0 for m in ms.values()) for ms in margins]
-    scored = [d for d, ok in zip(designs, feasible, strict=True) if ok]  # the rest: masked
-    done = []
-
-    def arrived(i, result):
-        done.append(i)
-        if progress:
-            progress(len(done), len(scored))
-
-    executor = _start(exp, setup)
-    try:
-        simulated = iter(run_tasks(executor, scored, exp.seed, arrived) if scored else [])
-    finally:
-        executor.close()
-    results = [
-        next(simulated) if ok else infeasible_record(exp, d, ms, constraints)
-        for d, ms, ok in zip(designs, margins, feasible, strict=True)
-    ]
-    folder = RunFolder(run_dir)
-    folder.path.mkdir(parents=True, exist_ok=True)
-    folder.record_start(exp.model_dump(mode="json"))
-    data = {
-        "names": [d.name for d in dims],
-        "axes": [a.tolist() for a in axes],
-        "objectives": names,
-        "costs": {  # null where a design could not be scored (its reason says why)
-            n: [
-                [None if r["reason"] else r["costs"][n] for r in results[k : k + len(axes[0])]]
-                for k in range(0, len(results), len(axes[0]))
-            ]
-            for n in names
-        },
-        "reasons": {str(r["design"]): r["reason"] for r in results if r["reason"]},
-        "nominal": [d.nominal for d in dims],
-    }
-    if constraints:  # each constraint's margin per cell, rows as the costs'
-        data["margins"] = {
-            label: [
-                [ms[label] for ms in margins[k : k + len(axes[0])]]
-                for k in range(0, len(margins), len(axes[0]))
-            ]
-            for label in constraints.labels
-        }
-    folder.write_json("costmap.json", data)
-    return data

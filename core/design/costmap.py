@@ -1,0 +1,90 @@
+"""``legforge costmap``: every design of a 2-D grid scored for several objectives at once.
+
+One set of rollouts per design gives every objective's cost. A design that breaks a
+constraint is masked: recorded with its margins, never simulated.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from legforge.api.errors import UserError
+from legforge.api.registry import get_registry
+from legforge.config.schema import Experiment
+from legforge.design.optimization import _setup, _start, infeasible_record, run_tasks
+from legforge.runs.folder import RunFolder
+from legforge.sim.builders import design_constraints, design_dims
+
+
+def costmap(
+    exp: Experiment,
+    run_dir: Path,
+    grid: tuple[int, int],
+    *,
+    policy: str | None = None,
+    objectives: list[str] | None = None,
+    progress=None,
+) -> dict:
+    """Score every design of a grid for several objectives at once (one set of rollouts)."""
+    registry = get_registry()
+    names = objectives or ["C_v", "C_tau", "C_p", "mcot", "torque", "power"]
+    for n in names:
+        registry.get("objectives", n)  # an unknown name fails here, before any work
+    setup, _ = _setup(exp, policy, objectives=[{"type": n} for n in names])
+    dims = design_dims(exp, registry)
+    if len(dims) != 2:
+        raise UserError("costmap needs a 2-D design space.")
+    axes = [  # a catalogue's axis is its choices
+        np.asarray(d.choices, float) if d.choices else np.linspace(d.low, d.high, n)
+        for d, n in zip(dims, grid, strict=True)
+    ]
+    designs = [np.array([x, y]) for y in axes[1] for x in axes[0]]
+    constraints = design_constraints(exp, registry)
+    margins = [constraints.margins(d) for d in designs]
+    feasible = [all(m >= 0 for m in ms.values()) for ms in margins]
+    scored = [d for d, ok in zip(designs, feasible, strict=True) if ok]  # the rest: masked
+    done = []
+
+    def arrived(i, result):
+        done.append(i)
+        if progress:
+            progress(len(done), len(scored))
+
+    executor = _start(exp, setup)
+    try:
+        simulated = iter(run_tasks(executor, scored, exp.seed, arrived) if scored else [])
+    finally:
+        executor.close()
+    results = [
+        next(simulated) if ok else infeasible_record(exp, d, ms, constraints)
+        for d, ms, ok in zip(designs, margins, feasible, strict=True)
+    ]
+    folder = RunFolder(run_dir)
+    folder.path.mkdir(parents=True, exist_ok=True)
+    folder.record_start(exp.model_dump(mode="json"))
+    data = {
+        "names": [d.name for d in dims],
+        "axes": [a.tolist() for a in axes],
+        "objectives": names,
+        "costs": {  # null where a design could not be scored (its reason says why)
+            n: [
+                [None if r["reason"] else r["costs"][n] for r in results[k : k + len(axes[0])]]
+                for k in range(0, len(results), len(axes[0]))
+            ]
+            for n in names
+        },
+        "reasons": {str(r["design"]): r["reason"] for r in results if r["reason"]},
+        "nominal": [d.nominal for d in dims],
+    }
+    if constraints:  # each constraint's margin per cell, rows as the costs'
+        data["margins"] = {
+            label: [
+                [ms[label] for ms in margins[k : k + len(axes[0])]]
+                for k in range(0, len(margins), len(axes[0]))
+            ]
+            for label in constraints.labels
+        }
+    folder.write_json("costmap.json", data)
+    return data
