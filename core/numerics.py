@@ -30,6 +30,10 @@ PINNED = {
     "NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR "
     "AVX512F AVX512CD AVX512_KNL AVX512_KNM AVX512_SKX AVX512_CLX AVX512_CNL",
     "OPENBLAS_CORETYPE": "Haswell",  # NumPy's OpenBLAS
+    # torch's OpenMP threads sleep when idle instead of spinning: scoring's fixed threads
+    # then cost nothing to MuJoCo's thread pool beside them, nor to other workers' threads
+    # on the same cores (spinning threads of two jobs on 2 cores slow both about fivefold)
+    "OMP_WAIT_POLICY": "PASSIVE",
 }
 
 # torch intra-op threads while scoring candidates: fixed, so that a reduction is split the

@@ -18,25 +18,25 @@ from pathlib import Path
 from legforge.api.errors import UserError
 from legforge.numerics import KERNELS_VARIABLE, pin
 
-# name -> (LEGFORGE_KERNELS, adaptation precision, torch threads: scoring's or all cores)
+# name -> (LEGFORGE_KERNELS, adaptation precision, variables set for that path alone)
 PATHS = {
-    "pinned fp32": ("pinned", "fp32", None),
-    "native fp32 1 thread": ("native", "fp32", 1),  # what one torch thread costs
-    "native fp32": ("native", "fp32", None),
-    "native bf16": ("native", "bf16", None),
+    "pinned fp32": ("pinned", "fp32", {}),
+    "pinned fp32 spinning": ("pinned", "fp32", {"OMP_WAIT_POLICY": "ACTIVE"}),
+    "native fp32 1 thread": ("native", "fp32", {"OMP_NUM_THREADS": "1"}),
+    "native fp32": ("native", "fp32", {}),
+    "native bf16": ("native", "bf16", {}),
 }
 
 
 def _one(
-    file: Path, policy: str | None, population: int, kernels: str, precision: str, threads
+    file: Path, policy: str | None, population: int, kernels: str, precision: str, extra: dict
 ) -> dict:
     cmd = [sys.executable, "-m", "legforge.cli", "bench", "optimize", str(file), "--json"]
     cmd += ["--population", str(population), "--precisions", precision]
     cmd += ["--policy", policy] if policy else []
     env = {k: v for k, v in os.environ.items() if k not in pin()["set_here"]}  # not ours
     env[KERNELS_VARIABLE] = kernels
-    if threads:  # torch's default thread count (native kernels leave it to torch)
-        env["OMP_NUM_THREADS"] = str(threads)
+    env.update(extra)
     done = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if done.returncode != 0:
         raise UserError(f"bench numerics: {' '.join(cmd[2:])} failed: {done.stderr.strip()}")

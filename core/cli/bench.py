@@ -292,7 +292,7 @@ def bench_numerics_cmd(
     repeats: int = typer.Option(3, help="Processes per path (the median is reported)."),
     paths: str = typer.Option(
         "pinned fp32,native fp32,native bf16",
-        help="Numeric paths, comma-separated (also: native fp32 1 thread).",
+        help="Numeric paths, comma-separated (also: pinned fp32 spinning, native fp32 1 thread).",
     ),
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
