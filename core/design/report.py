@@ -94,8 +94,10 @@ def feasible_region(folder: RunFolder, names: list[str]) -> dict | None:
 
 
 def plot_costmap(
-    costmap: dict, name: str, path: Path, evaluations=None, best=None, nominal=None
+    costmap: dict, name: str, path: Path, evaluations=None, best=None, nominal=None, region=None
 ) -> Path:
+    """``region``: the run's own constraints (``feasible_region``), drawn where the cost map
+    was made without them."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4.5), constrained_layout=True)
     (x, y) = costmap["axes"]
@@ -104,7 +106,12 @@ def plot_costmap(
         values, origin="lower", aspect="auto", cmap="viridis", extent=[x[0], x[-1], y[0], y[-1]]
     )
     fig.colorbar(im, ax=ax, label=name)
-    draw_region(ax, {"axes": costmap["axes"], "margins": costmap.get("margins")})
+    draw_region(
+        ax,
+        {"axes": costmap["axes"], "margins": costmap.get("margins")}
+        if costmap.get("margins")
+        else region,
+    )
     if evaluations:
         pts = np.array([r["design"] for r in evaluations])
         ax.scatter(pts[:, 0], pts[:, 1], s=10, c="w", edgecolors="k", lw=0.3, label="evaluated")
@@ -190,6 +197,7 @@ def report(run_dir: Path, costmap_dir: Path | None = None) -> dict:
         if len(names) == 2:
             best = [summary["best_design"][n] for n in names]
             nominal = [summary["nominal_design"][n] for n in names]
+            region = feasible_region(folder, names) if summary.get("constraints") else None
             if costmap is not None and label in costmap["costs"]:
                 plots.append(
                     plot_costmap(
@@ -199,10 +207,10 @@ def report(run_dir: Path, costmap_dir: Path | None = None) -> dict:
                         evaluations,
                         best,
                         nominal,
+                        region,
                     )
                 )
             else:
-                region = feasible_region(folder, names) if summary.get("constraints") else None
                 plots.append(
                     plot_designs(
                         evaluations,
