@@ -67,7 +67,7 @@ TRAIN = {
         "meta_batch": 2,
     },
     "adaptation": {"updates": 1, "steps_per_env": 6, "num_envs": 8},
-    "evaluation": {"steps": 10},
+    "evaluation": {"steps": 10, "verify_seeds": 0},  # the verdict: tests/design/test_verdict.py
     "seed": 2,
 }
 
