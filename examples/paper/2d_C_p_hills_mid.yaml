@@ -1,9 +1,8 @@
 # Paper experiment 2: thigh and shank lengths for C_p on hills mid
 # Belmonte-Baeza et al. 2022 settings: CMA-ES, 30 generations x 35 designs, U = 5 PPO
 # updates of T = 50 steps on 300 environments, 250 scoring transitions per environment.
-# Expected wall time on the 2-core CI machine: about 3.2 h, estimated: the flat
-# measurement with the 1.6x slower heightfield physics of `legforge bench env
-# --terrain hills` (BENCHMARKS.md).
+# Expected wall time on the 2-core CI machine (AMD EPYC, AVX2): about 4.4 h, estimated:
+# the flat measurement (3.1 h) times the terrain files' ratio (BENCHMARKS.md).
 # Run: legforge run examples/paper/2d_C_p_hills_mid.yaml
 robot:
   type: custom_quadruped

@@ -1,8 +1,8 @@
 # Paper experiment 3: lengths and gears for C_tau on flat
 # Belmonte-Baeza et al. 2022 settings: CMA-ES, 30 generations x 35 designs, U = 5 PPO
 # updates of T = 50 steps on 300 environments, 250 scoring transitions per environment.
-# Expected wall time on the 2-core CI machine: about 2.3 h, measured: 7.95 s
-# per candidate x 1051 evaluations (`legforge bench optimize`, BENCHMARKS.md).
+# Expected wall time on the 2-core CI machine (AMD EPYC, AVX2): about 3.1 h, measured:
+# 10.75 s per candidate x 1051 evaluations (`legforge bench numerics`, BENCHMARKS.md).
 # Run: legforge run examples/paper/4d_C_tau_flat.yaml
 robot:
   type: custom_quadruped

@@ -1,8 +1,8 @@
 # Paper experiment 4: ANYmal B on flat ground at 0.36 m/s, mcot; its cost maps: legforge costmap examples/paper/anymal_b_mcot.yaml --grid 12x12
 # Belmonte-Baeza et al. 2022 settings: CMA-ES, 30 generations x 35 designs, U = 5 PPO
 # updates of T = 50 steps on 300 environments, 250 scoring transitions per environment.
-# Expected wall time on the 2-core CI machine: about 2.3 h, as measured for
-# custom_quadruped on flat ground (1051 evaluations; BENCHMARKS.md).
+# Expected wall time on the 2-core CI machine (AMD EPYC, AVX2): about 3.1 h, as
+# measured for custom_quadruped on flat ground (1051 evaluations; BENCHMARKS.md).
 # The 12 x 12 cost maps of torque, power and mcot come from one costmap run.
 # Run: legforge run examples/paper/anymal_b_mcot.yaml
 robot:
