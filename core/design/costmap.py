@@ -43,7 +43,7 @@ def costmap(
     designs = [np.array([x, y]) for y in axes[1] for x in axes[0]]
     constraints = design_constraints(exp, registry)
     margins = [constraints.margins(d) for d in designs]
-    feasible = [all(m >= 0 for m in ms.values()) for ms in margins]
+    feasible = [constraints.met(ms) for ms in margins]
     scored = [d for d, ok in zip(designs, feasible, strict=True) if ok]  # the rest: masked
     done = []
 
@@ -64,27 +64,23 @@ def costmap(
     folder = RunFolder(run_dir)
     folder.path.mkdir(parents=True, exist_ok=True)
     folder.record_start(exp.model_dump(mode="json"))
+
+    def rows(cells: list) -> list[list]:  # grid cells, x fastest, as rows of y
+        return [cells[k : k + len(axes[0])] for k in range(0, len(cells), len(axes[0]))]
+
     data = {
         "names": [d.name for d in dims],
         "axes": [a.tolist() for a in axes],
         "objectives": names,
         "costs": {  # null where a design could not be scored (its reason says why)
-            n: [
-                [None if r["reason"] else r["costs"][n] for r in results[k : k + len(axes[0])]]
-                for k in range(0, len(results), len(axes[0]))
-            ]
-            for n in names
+            n: rows([None if r["reason"] else r["costs"][n] for r in results]) for n in names
         },
         "reasons": {str(r["design"]): r["reason"] for r in results if r["reason"]},
         "nominal": [d.nominal for d in dims],
     }
     if constraints:  # each constraint's margin per cell, rows as the costs'
         data["margins"] = {
-            label: [
-                [ms[label] for ms in margins[k : k + len(axes[0])]]
-                for k in range(0, len(margins), len(axes[0]))
-            ]
-            for label in constraints.labels
+            label: rows([ms[label] for ms in margins]) for label in constraints.labels
         }
     folder.write_json("costmap.json", data)
     return data

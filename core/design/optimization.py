@@ -218,7 +218,7 @@ def _loop(
             first_new = g + 1  # replayed from the run folder
         entry = {"seed": exp.seed, "names": exp.design_names}
         margins = {i: constraints.margins(designs[i]) for i in todo} if constraints else {}
-        for i in [i for i in todo if any(m < 0 for m in margins.get(i, {}).values())]:
+        for i in [i for i in todo if not constraints.met(margins.get(i, {}))]:
             # infeasible: recorded with its margins and the penalty it is told, never simulated
             recorded[(g, i)] = infeasible_record(exp, designs[i], margins[i], constraints)
             recorded[(g, i)].update({"generation": g, "index": i, **entry})

@@ -89,8 +89,13 @@ class DesignConstraints:
         built = build(self.factory, design)
         return {c.label: c.value(built) for c in self.constraints}
 
+    @staticmethod
+    def met(margins: dict[str, float]) -> bool:
+        """Whether margins (``margins``' result) meet every constraint."""
+        return all(m >= 0 for m in margins.values())
+
     def feasible(self, design) -> bool:
-        return all(m >= 0 for m in self.margins(design).values())
+        return self.met(self.margins(design))
 
     def violation(self, margins: dict[str, float]) -> float:
         """Sum of the broken margins, each over its bound's size (0 for a feasible design)."""
@@ -144,7 +149,7 @@ class DesignConstraints:
         best: dict[str, tuple[float, np.ndarray]] = {}
         for p in points:
             margins = self.margins(p)
-            if all(m >= 0 for m in margins.values()):
+            if self.met(margins):
                 return
             for label, m in margins.items():
                 if label not in best or m > best[label][0]:

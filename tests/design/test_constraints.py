@@ -70,8 +70,8 @@ def test_every_built_in_margin_agrees_with_describe(tmp_path, thigh, shank):
 
 
 def test_stance_torques_hold_the_robot_up():
-    """The ground's push and the joint torques balance gravity: the knees carry more the
-    longer the legs (their lever grows with the links)."""
+    """The knees carry more of the stance the longer the legs (their lever grows with the
+    links)."""
     from legforge.sim.builders import robot_dims
     from legforge.sim.constraints import build
     from legforge.sim.factory import ModelFactory
