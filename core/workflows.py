@@ -151,11 +151,11 @@ def adapt(policy: str, design: dict[str, float] | None = None, updates: int | No
     (``updates`` PPO updates, default its own); ``{"actor": ..., "critic": ...}`` and the
     reward of each update."""
     from legforge.learn.adaptation import Adapter
-    from legforge.learn.policy import load_policy
+    from legforge.learn.policy import load_policy, simulated
     from legforge.sim.builders import model_factory
 
     pol = load_policy(policy)
-    exp = pol.experiment
+    exp = simulated(pol)
     adapter = Adapter(
         model_factory(exp),
         exp.training,

@@ -1,4 +1,4 @@
-# The shipped custom_quadruped-2d-naive-flat policy (stage 1 of custom_quadruped-2d-naive,
+# The flat-ground stage of the shipped custom_quadruped-2d-naive policy (its stage 2 is
 # examples/train_naive_2d_terrain.yaml): plain PPO, each robot's design drawn uniformly
 # from [0.6, 1.4]^2 anew at each of its episode ends, flat ground, the recipe MODELS.md's
 # ablation chose (stiff joints, the striding generator, sharp kernels); about 55 minutes

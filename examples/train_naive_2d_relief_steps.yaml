@@ -1,6 +1,5 @@
 # The second stage of the shipped custom_quadruped-2d-naive-relief policy: the first stage
-# (examples/train_naive_2d_relief.yaml, run into ~/legforge-runs/ft-relief/run; its last
-# weights ship as custom_quadruped-2d-naive-relief-stage1) trained 500 more PPO updates
+# (examples/train_naive_2d_relief.yaml, run into ~/legforge-runs/ft-relief/run) trained 500 more PPO updates
 # (12.8M samples, 27 minutes on 2 cores) with half its robots on steps. The shipped
 # weights are the mean of both stages' checkpoints 300 to 500 (MODELS.md,
 # "custom_quadruped-2d-naive-relief"):
@@ -29,5 +28,5 @@ training:
     - {type: hills}
     - {type: steps}
     - {type: steps}
-  init_policy: custom_quadruped-2d-naive-relief-stage1
+  init_policy: ~/legforge-runs/ft-relief/run  # the first stage's run folder
 seed: 0

@@ -1,5 +1,5 @@
-# The shipped custom_quadruped-2d-naive policy, stage 2: the flat-ground policy
-# custom_quadruped-2d-naive-flat (examples/train_naive_2d.yaml) fine-tuned on flat ground,
+# The shipped custom_quadruped-2d-naive policy, stage 2: the flat-ground stage
+# (examples/train_naive_2d.yaml, run into ~/legforge-runs/naive-2d) fine-tuned on flat ground,
 # hills and steps mixed, each terrain its own columns of the curriculum, with the same
 # recipe (stiff joints, the striding generator, designs redrawn at each robot's episode
 # end); 700 PPO updates, 17.9M samples, about 50 minutes on 2 cores:
@@ -25,5 +25,5 @@ training:
     - {type: flat}
     - {type: hills}
     - {type: steps}
-  init_policy: custom_quadruped-2d-naive-flat
+  init_policy: ~/legforge-runs/naive-2d  # the first stage's run folder
 seed: 0

@@ -1,15 +1,14 @@
-# The shipped custom_quadruped-2d meta-policy, a meta-fine-tune for issue 16's fair
+# The shipped custom_quadruped-2d meta-policy, a meta-fine-tune for the fair
 # comparison (examples/compare_2d.yaml): Reptile over the 2-D length space on
 # flat ground, hills and steps, whose inner loop is exactly the scoring's adaptation
 # (K = U = 5 PPO updates of T = 50 steps on N = 300 robots, a fresh Adam at 5e-4), started
 # from the naive terrain run half-way (its model_350, 25.6M + 8.96M samples) and trained for
 # the samples the naive run took from there to its end (24 outer updates x 375,000 =
 # 9.0M), so that it and custom_quadruped-2d-naive have equal samples (MODELS.md):
-#   legforge train examples/train_reptile_2d.yaml --out ~/legforge-runs/reptile-2d \
-#     --init-policy ~/legforge-runs/naive-2d-terrain/checkpoints/model_350.pt
-# (that run folder is made by examples/train_naive_2d_terrain.yaml; without it,
-# --init-policy custom_quadruped-2d-naive starts from the shipped naive policy's end, and
-# the two no longer have equal samples). About 20 minutes on 2 cores.
+#   legforge train examples/train_reptile_2d.yaml --out ~/legforge-runs/reptile-2d
+# (training.init_policy: that run folder is made by examples/train_naive_2d_terrain.yaml;
+# --init-policy custom_quadruped-2d-naive instead starts from the shipped naive policy's
+# end, and the two no longer have equal samples). About 20 minutes on 2 cores.
 robot:
   type: custom_quadruped
   kp_nm_rad: 300
@@ -33,4 +32,5 @@ training:
     - {type: flat}
     - {type: hills}
     - {type: steps}
+  init_policy: ~/legforge-runs/naive-2d-terrain/checkpoints/model_350.pt  # the naive run half-way
 seed: 0

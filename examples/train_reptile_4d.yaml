@@ -1,12 +1,11 @@
-# The custom_quadruped-4d meta-policy (issue 16): Reptile over the 4-D space of thigh and
+# The custom_quadruped-4d meta-policy: Reptile over the 4-D space of thigh and
 # shank scale and hip and knee gear ratios on flat ground, hills and steps, whose inner loop
 # is exactly the scoring's adaptation (K = U = 5 PPO updates of T = 50 steps on N = 300
 # robots, a fresh Adam at 5e-4), started from the naive 4-D run half-way (its model_300)
 # and trained for the samples that run took from there to its end (20 outer updates x
 # 375,000 = 7.5M against 300 x 25,600 = 7.68M), so that it and custom_quadruped-4d-naive
 # have about equal samples (MODELS.md):
-#   legforge train examples/train_reptile_4d.yaml --out ~/legforge-runs/reptile-4d \
-#     --init-policy ~/legforge-runs/naive-4d-terrain/checkpoints/model_300.pt
+#   legforge train examples/train_reptile_4d.yaml --out ~/legforge-runs/reptile-4d
 # (that run folder is made by examples/train_naive_4d_terrain.yaml). About 17 minutes on
 # 2 cores.
 robot:
@@ -34,4 +33,5 @@ training:
     - {type: flat}
     - {type: hills}
     - {type: steps}
+  init_policy: ~/legforge-runs/naive-4d-terrain/checkpoints/model_300.pt  # the naive run half-way
 seed: 0

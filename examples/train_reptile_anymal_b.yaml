@@ -1,11 +1,10 @@
-# The anymal_b meta-policy (issue 16): Reptile over ANYmal B's thigh and shank scale on
+# The anymal_b meta-policy: Reptile over ANYmal B's thigh and shank scale on
 # flat ground, hills and steps, whose inner loop is exactly the scoring's adaptation
 # (K = U = 5 PPO updates of T = 50 steps on N = 300 robots, a fresh Adam at 5e-4), started
 # from the naive ANYmal B run at its model_210 and trained for about the samples that run
 # took from there to its end (16 outer updates x 375,000 = 6.0M against 240 x 25,600 =
 # 6.14M), so that it and anymal_b-naive have about equal samples (MODELS.md):
-#   legforge train examples/train_reptile_anymal_b.yaml --out ~/legforge-runs/reptile-anymal-b \
-#     --init-policy ~/legforge-runs/naive-anymal-b/checkpoints/model_210.pt
+#   legforge train examples/train_reptile_anymal_b.yaml --out ~/legforge-runs/reptile-anymal-b
 # (that run folder is made by examples/train_naive_anymal_b_terrain.yaml). About 15
 # minutes on 2 cores.
 robot:
@@ -31,4 +30,5 @@ training:
     - {type: flat}
     - {type: hills}
     - {type: steps}
+  init_policy: ~/legforge-runs/naive-anymal-b/checkpoints/model_210.pt  # the naive run half-way
 seed: 0

@@ -305,7 +305,7 @@ def bench_executors(
     from legforge.design.optimization import _setup, make_optimizer, run_tasks
 
     registry = get_registry()
-    setup, pol = _setup(exp, policy)
+    setup, pol, _ = _setup(exp, policy)
     sized = override(exp, {"optimizer": {"population": population}}, f"--population {population}")
     designs = make_optimizer(sized).ask()
     plans = [("local", 1)] + [(kind, n) for kind in kinds for n in workers]

@@ -80,16 +80,18 @@ def plugins(as_json: bool = typer.Option(False, "--json", help="Print JSON.")):
 def validate(file: Path = typer.Argument(..., help="Experiment YAML file.")):
     """Check an experiment file; print a one-line summary or the errors (exit 2)."""
     from legforge.config.loader import load_experiment
+    from legforge.learn.policy import AUTO, resolve
 
+    scored = ""
     try:
         exp = load_experiment(file)
-        if exp.policy:  # the policy it names must fit it (robot, design space and range)
-            from legforge.design.optimization import fitting_policy
-
-            try:
-                fitting_policy(exp)
-            except UserError as exc:
+        try:  # the policy it names (or the one that fits) must fit it, and it the policy
+            policy, _ = resolve(exp, source=str(file))
+            scored = f" Scored by policy {Path(policy.path).stem}."
+        except UserError as exc:
+            if exp.policy not in (None, AUTO):
                 raise UserError(f"{file}, key policy ({exp.policy}): {exc}") from None
+            scored = f" No policy to score designs with ({exc})"
     except UserError as exc:
         fail(exc)
     space = ", ".join(
@@ -98,7 +100,7 @@ def validate(file: Path = typer.Argument(..., help="Experiment YAML file.")):
     typer.echo(
         f"{file}: valid. robot {exp.robot.type}, design ({space or 'nominal only'}), "
         f"terrain {exp.terrain.type}, objective {', '.join(exp.objective_names)}, "
-        f"optimizer {exp.optimizer.type}, executor {exp.executor.type}, seed {exp.seed}."
+        f"optimizer {exp.optimizer.type}, executor {exp.executor.type}, seed {exp.seed}." + scored
     )
 
 
@@ -201,7 +203,7 @@ def experiment_file(file: Path):
 
 def _register() -> None:
     """Import the modules whose commands hang on ``app`` (kept apart to stay short)."""
-    from legforge.cli import bench, design, learning  # noqa: F401
+    from legforge.cli import bench, design, learning, policies, reproduce  # noqa: F401
 
 
 def main() -> None:

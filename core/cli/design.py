@@ -214,8 +214,65 @@ def report(
                 str(i), *(f"{v:.3f}" for v in r["design"]), f"{r['cost']:.4g}", str(r["generation"])
             )
         console.print(table)
+    verified = Path(run_dir).expanduser() / "verify.json"
+    if verified.exists():
+        import json
+
+        _print_verify(json.loads(verified.read_text()))
     _print_provenance(result["provenance"])
     console.print(f"plots: {', '.join(result['plots'])}")
+
+
+@app.command()
+def verify(
+    run_dir: Path = typer.Argument(..., help="The folder of a finished optimisation."),
+    iterations: int = typer.Option(100, help="PPO updates of each fine-tune (512 x 50 each)."),
+    seeds: int = typer.Option(None, help="Fresh seeds (default: evaluation.verify_seeds)."),
+):
+    """Fine-tune a policy at the best and at the nominal design and score both: does the
+    optimum still win when each design has its own controller?"""
+    from legforge.design.verify import verify as run_verify
+
+    console.print(
+        f"fine-tuning a specialised policy at the best and at the nominal design of {run_dir}, "
+        f"{iterations} PPO updates each; then both on fresh seeds",
+        highlight=False,
+    )
+
+    def progress(label, report):
+        if report.iteration % 10 == 0 or report.iteration == report.total:
+            console.print(
+                f"{label}: update {report.iteration}/{report.total}, reward "
+                f"{report.stats.mean_reward:.3f}",
+                highlight=False,
+            )
+
+    try:
+        result = run_verify(run_dir, iterations, seeds, progress)
+    except UserError as exc:
+        fail(exc)
+    _print_verify(result)
+    console.print(f"written to {Path(run_dir) / 'verify.json'}", highlight=False)
+
+
+def _print_verify(v: dict) -> None:
+    imp, name, seeds = v["improvement_percent"], v["objective"], len(v["seeds"])
+    interval = (
+        f" (95% interval {imp['low']:.1f}% to {imp['high']:.1f}%)" if seeds > 1 else " (one seed)"
+    )
+    said = (
+        "the optimum still wins with its own controller"
+        if v["established"]
+        else "with its own controller the optimum's lead is not established"
+    )
+    best = ", ".join(f"{x:.3f}" for x in v["best_design"])
+    console.print(
+        f"verify ({v['fine_tune']['samples'] / 1e6:.2f}M samples of fine-tuning per design, "
+        f"{seeds} fresh seeds): {name} {v['best_mean']:.4g} at the best design ({best}) "
+        f"against {v['nominal_mean']:.4g} at the nominal design, improvement "
+        f"{imp['mean']:.1f}%{interval}: {said}",
+        highlight=False,
+    )
 
 
 def _print_provenance(record: dict | None) -> None:

@@ -114,10 +114,10 @@ class EnvironmentConfig(Section):
     @model_validator(mode="before")
     @classmethod
     def _preset(cls, data: Any) -> Any:
-        if not isinstance(data, dict):
-            return data
-        preset = data.get("preset", "paper")
-        return {**ENVIRONMENT_PRESETS.get(preset, {}), **data}
+        if not isinstance(data, dict) or not data:
+            return data  # no section: the defaults, which are the paper preset's, none given
+        preset = data.get("preset", "paper")  # a section without one: the paper's, given
+        return {"preset": preset, **ENVIRONMENT_PRESETS.get(preset, {}), **data}
 
 
 class CommandRanges(Section):

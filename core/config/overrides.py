@@ -20,8 +20,11 @@ from legforge.config.schema import Experiment, TrainingConfig, experiment_model
 
 def override(exp: Experiment, changes: dict[str, Any], where: str) -> Experiment:
     """``exp`` with ``changes`` merged in (nested mappings merge key by key), validated;
-    ``where`` names the option in an error (e.g. ``--iterations 0``)."""
-    data = _merge(exp.model_dump(mode="json"), changes)
+    ``where`` names the option in an error (e.g. ``--iterations 0``). The keys the
+    experiment left out stay left out (defaults again), so that what a user gave stays
+    told apart from what the policy fixes (``learn.policy.simulated``)."""
+    full = exp.model_dump(mode="json")
+    data = _merge(exp.model_dump(mode="json", exclude_unset=True), full, changes)
     try:
         return experiment_model(exp.registry).model_validate(data)
     except ValidationError as exc:
@@ -31,11 +34,16 @@ def override(exp: Experiment, changes: dict[str, Any], where: str) -> Experiment
         raise UserError(f"{where}: {msg} (key {key}).") from None
 
 
-def _merge(data: dict, changes: dict) -> dict:
+def _merge(data: dict, full: dict, changes: dict) -> dict:
+    """``changes`` merged into ``data`` (the keys given); a section given only by the
+    changes starts from its plugin ``type`` in ``full`` (everything, defaults included)."""
     out = dict(data)
     for key, value in changes.items():
+        whole = full.get(key) if isinstance(full, dict) else None
+        if isinstance(value, dict) and key not in out and isinstance(whole, dict):
+            out[key] = {"type": whole["type"]} if "type" in whole else {}
         if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = _merge(out[key], value)
+            out[key] = _merge(out[key], whole if isinstance(whole, dict) else {}, value)
         else:
             out[key] = value
     return out
@@ -57,7 +65,7 @@ def with_algorithm(exp: Experiment, name: str) -> Experiment:
     common = {k: v for k, v in training.items() if k in TrainingConfig.model_fields}
     if "terrains" in training:
         common["terrains"] = training["terrains"]
-    data = {**exp.model_dump(mode="json"), "training": {**common, "type": name}}
+    data = {**exp.model_dump(mode="json", exclude_unset=True), "training": {**common, "type": name}}
     return experiment_model(exp.registry).model_validate(data)
 
 
@@ -108,7 +116,7 @@ def with_terrain(exp: Experiment, spec: str | None) -> Experiment:
     if not spec:
         return exp
     name, _, preset = spec.partition(":")
-    data = exp.model_dump(mode="json")
+    data = exp.model_dump(mode="json", exclude_unset=True)  # what a user gave stays told apart
     data["terrain"] = {"type": name, **({"preset": preset} if preset else {})}
     try:
         return experiment_model(exp.registry).model_validate(data)

@@ -23,7 +23,7 @@ from legforge import numerics
 from legforge.api.errors import UserError
 from legforge.config.schema import Experiment
 from legforge.learn.adaptation import Adapter, evaluate_policy
-from legforge.learn.policy import load_policy
+from legforge.learn.policy import load_policy, resolve, simulated
 from legforge.learn.ppo import Learner, resolve_device
 from legforge.runs.atomic import atomic_write_bytes
 from legforge.runs.folder import RunFolder
@@ -127,18 +127,23 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None, resume: bool = Fa
     cfg = exp.compare
     if not cfg.meta or not cfg.naive:
         raise UserError("compare: give compare.meta and compare.naive (policy names or paths).")
-    meta, naive = load_policy(cfg.meta), load_policy(cfg.naive)
+    given = exp
+    meta, exp = resolve(exp, cfg.meta, "compare.meta")  # what is simulated: the meta-policy's
+    naive = load_policy(cfg.naive)
     specialised = [load_policy(name) for name in cfg.specialised]
-    for pol in (meta, naive, *specialised):
+    for pol in (naive, *specialised):
         if pol.experiment.robot.type != exp.robot.type:
             raise UserError(f"compare: {pol.path} is a policy for {pol.experiment.robot.type}.")
-        if pol.experiment.environment != exp.environment:
-            raise UserError(
-                f"compare: {pol.path} was trained under environment "
-                f"{pol.experiment.environment.model_dump()}, not this file's "
-                f"{exp.environment.model_dump()}; policies are compared under the MDP they "
-                "were trained in: set the file's environment section to theirs."
-            )
+        theirs = simulated(pol, given, f"compare ({pol.path})").model_dump(mode="json")
+        ours = exp.model_dump(mode="json")
+        for section in ("environment", "robot"):
+            if theirs[section] != ours[section]:
+                key = next(k for k in ours[section] if theirs[section].get(k) != ours[section][k])
+                raise UserError(
+                    f"compare: {pol.path} was trained with {section}.{key} "
+                    f"{theirs[section].get(key)!r} and {meta.path} with {ours[section][key]!r}; "
+                    "policies are compared under the one MDP they were all trained in."
+                )
     ranges = [
         {d["name"]: (d["low"], d["high"]) for d in p.payload["design_space"]} for p in (meta, naive)
     ]
@@ -166,6 +171,9 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None, resume: bool = Fa
     if resume:
         folder.record_resume(exp.model_dump(mode="json"))
     else:
+        folder.write_config(
+            exp.model_dump(mode="json"), given.model_dump(mode="json", exclude_unset=True)
+        )
         folder.record_start(exp.model_dump(mode="json"))
     step, total = (
         len(done) * (len(designs) + len(specialised)),

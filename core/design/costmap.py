@@ -13,7 +13,13 @@ import numpy as np
 from legforge.api.errors import UserError
 from legforge.api.registry import get_registry
 from legforge.config.schema import Experiment
-from legforge.design.optimization import _setup, _start, infeasible_record, run_tasks
+from legforge.design.optimization import (
+    _setup,
+    _start,
+    infeasible_record,
+    run_config,
+    run_tasks,
+)
 from legforge.runs.folder import RunFolder
 from legforge.sim.builders import design_constraints, design_dims
 
@@ -32,7 +38,8 @@ def costmap(
     names = objectives or ["C_v", "C_tau", "C_p", "mcot", "torque", "power"]
     for n in names:
         registry.get("objectives", n)  # an unknown name fails here, before any work
-    setup, _ = _setup(exp, policy, objectives=[{"type": n} for n in names])
+    given = run_config(exp, given=True) | ({"policy": policy} if policy else {})
+    setup, _, exp = _setup(exp, policy, objectives=[{"type": n} for n in names])
     dims = design_dims(exp, registry)
     if len(dims) != 2:
         raise UserError("costmap needs a 2-D design space.")
@@ -63,7 +70,8 @@ def costmap(
     ]
     folder = RunFolder(run_dir)
     folder.path.mkdir(parents=True, exist_ok=True)
-    folder.record_start(exp.model_dump(mode="json"))
+    folder.write_config(run_config(exp), given)
+    folder.record_start(run_config(exp))
 
     def rows(cells: list) -> list[list]:  # grid cells, x fastest, as rows of y
         return [cells[k : k + len(axes[0])] for k in range(0, len(cells), len(axes[0]))]

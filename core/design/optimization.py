@@ -17,12 +17,11 @@ import numpy as np
 
 from legforge.api.errors import UserError
 from legforge.api.registry import get_registry
-from legforge.config.overrides import override
 from legforge.config.schema import Experiment
 from legforge.design.generation import EvaluatorSetup, split
 from legforge.design.pareto import cost_vector, hypervolume, non_dominated
 from legforge.design.verdict import runners_up, verdict, verify_seeds
-from legforge.learn.policy import load_policy
+from legforge.learn.policy import resolve
 from legforge.runs.folder import RunFolder
 from legforge.sim.builders import design_constraints, design_dims
 
@@ -38,9 +37,11 @@ class Progress:
     start: int = 0  # generations replayed from the run folder (they took no time)
 
 
-def run_config(exp: Experiment) -> dict:
-    """What a run folder records and a resume must match (the output location aside)."""
-    data = exp.model_dump(mode="json")
+def run_config(exp: Experiment, given: bool = False) -> dict:
+    """What a run folder records (the output location aside): the experiment as simulated
+    (``config.yaml``, which a resume must match), or with ``given`` only the keys the user
+    gave (``experiment.yaml``)."""
+    data = exp.model_dump(mode="json", exclude_unset=given)
     data.pop("output", None)
     return data
 
@@ -63,64 +64,20 @@ def make_optimizer(exp: Experiment, registry=None, constraints=None):
     )
 
 
-def fitting_policy(exp: Experiment, policy_name: str | None = None):
-    """The policy an optimisation scores with, or a UserError: it must be for the
-    experiment's robot and design parameters, and its training range must hold the
-    experiment's bounds (or catalogue choices)."""
-    name = policy_name or exp.policy
-    if not name:
-        raise UserError(
-            "no policy: give --policy, or policy: in the experiment file "
-            "(a shipped policy's short name or a checkpoint path)."
-        )
-    policy = load_policy(name)
-    trained = [d["name"] for d in policy.payload["design_space"]]
-    if policy.experiment.robot.type != exp.robot.type or trained != exp.design_names:
-        raise UserError(
-            f"policy {policy.path} was trained for {policy.experiment.robot.type} over "
-            f"({', '.join(trained)}); this experiment is {exp.robot.type} over "
-            f"({', '.join(exp.design_names)})."
-        )
-    trained_over = {d["name"]: (d["low"], d["high"]) for d in policy.payload["design_space"]}
-    for entry in exp.robot.design:
-        low, high = trained_over[entry.name]
-        if entry.low < low - 1e-9 or entry.high > high + 1e-9:
-            raise UserError(
-                f"robot.design {entry.name}: the bounds [{entry.low:g}, {entry.high:g}] reach "
-                f"outside [{low:g}, {high:g}], the range policy {policy.path} was trained over; "
-                "the policy has never seen those designs. Keep the bounds within it, or train "
-                "a policy over the wider range."
-            )
-    return policy
-
-
 def _setup(exp: Experiment, policy_name: str | None, objectives: list[dict] | None = None):
-    """What each worker builds its evaluator from, and the policy it scores with."""
-    policy = fitting_policy(exp, policy_name)
-    trained_over = {d["name"]: (d["low"], d["high"]) for d in policy.payload["design_space"]}
+    """What each worker builds its evaluator from, the policy it scores with, and the
+    experiment as simulated (``learn.policy.resolve``): ``(setup, policy, simulated)``."""
+    policy, exp = resolve(exp, policy_name)
     if objectives is None:  # all of them: the first is the single-objective cost
         objectives = [o.model_dump(mode="json") for o in exp.objectives]
-    # the policy's own MDP and networks: it is scored under what it was trained under
-    exp = override(
-        exp,
-        {
-            "environment": policy.experiment.environment.model_dump(mode="json"),
-            "training": {"hidden_dims": list(policy.experiment.training.hidden_dims)},
-            "robot": {  # the robot's own options (its gains), not the design space
-                k: v
-                for k, v in policy.experiment.robot.model_dump(mode="json").items()
-                if k not in ("design", "type")
-            },
-        },
-        f"policy {policy.path}",
-    )
-    setup = EvaluatorSetup(exp.model_dump(mode="json"), policy.weights, objectives, trained_over)
-    return setup, policy
+    data = exp.model_dump(mode="json")
+    setup = EvaluatorSetup(data, policy.weights, objectives, policy.trained_over)
+    return setup, policy, exp
 
 
 def _evaluator(exp: Experiment, policy_name: str | None):
     """An evaluator in this process (benchmarks)."""
-    setup, policy = _setup(exp, policy_name)
+    setup, policy, _ = _setup(exp, policy_name)
     return setup().evaluator, policy
 
 
@@ -157,19 +114,20 @@ def optimize(
     """Run (or resume) the optimisation in ``run_dir``; ``started()`` is called once every
     check that can refuse the run has passed, before the run folder is made."""
     folder = RunFolder(run_dir)
+    named = {"policy": policy} if policy else {}
+    given, before = run_config(exp, given=True) | named, run_config(exp) | named
+    # refuses a policy that does not fit or a key that contradicts it, before any file
+    setup, pol, exp = _setup(exp, policy)
     config = run_config(exp)
-    if policy:
-        config["policy"] = policy
     if resume and folder.has_run():
-        folder.check_config(config)
+        folder.check_config(config, before=before)  # before: a folder of legforge <= 0.1
         folder.record_resume(config)
-    setup, pol = _setup(exp, policy)  # refuses a policy that does not fit, before any file
     constraints = design_constraints(exp)
     constraints.check_space(exp.seed)  # a box with no feasible design: refused here
     if started is not None:
         started()
     if not (resume and folder.has_run()):  # a new run, or one killed before its config
-        folder.create(config)
+        folder.create(config, given)
         folder.start_evaluations()
     optimizer = make_optimizer(exp, constraints=constraints)
     recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}

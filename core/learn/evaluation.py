@@ -9,7 +9,7 @@ from legforge.api.errors import UserError
 from legforge.config.loader import load_experiment
 from legforge.config.overrides import override, parse_sets, with_terrain
 from legforge.learn.adaptation import Adapter, evaluate_policy
-from legforge.learn.policy import design_with, load_policy
+from legforge.learn.policy import design_with, load_policy, simulated
 from legforge.learn.ppo import Learner, resolve_device
 from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
@@ -34,7 +34,7 @@ def evaluate_command(
         policy, exp = None, load_experiment(generator)
     else:
         policy = load_policy(policy_name)
-        exp = policy.experiment
+        exp = simulated(policy)
     exp = with_terrain(exp, terrain)
     if robot is not None and robot != exp.robot.type:
         raise UserError(

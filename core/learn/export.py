@@ -18,7 +18,7 @@ import torch
 from legforge.api.errors import UserError
 from legforge.config.overrides import override
 from legforge.learn.adaptation import Adapter
-from legforge.learn.policy import Policy
+from legforge.learn.policy import Policy, simulated
 from legforge.learn.ppo import Learner
 from legforge.runs.atomic import atomic_write_bytes
 from legforge.sim import gait, observations
@@ -28,7 +28,7 @@ from legforge.sim.env import BatchEnv
 
 def export_onnx(policy: Policy, design: np.ndarray, out: Path, adapt: int = 0) -> dict:
     """Write ``out`` (ONNX) and ``out`` with ``.json`` (the sidecar); returns the sidecar."""
-    exp = policy.experiment
+    exp = simulated(policy)
     factory = model_factory(exp)
     env = BatchEnv(
         factory,

@@ -1,4 +1,12 @@
-"""A trained policy as a user addresses it: its checkpoint and the experiment it came from."""
+"""A trained policy as a user addresses it, and the one place that turns (policy,
+experiment) into what is simulated.
+
+A policy is only ever run under what it was trained under: its environment (the MDP), its
+robot options (gains, motors) and its network come from its checkpoint. An experiment
+key that contradicts them is an error naming the key, never silently replaced; a key the
+experiment leaves out takes the policy's value. optimize, costmap, compare, evaluate,
+adapt, export and render all go through ``resolve`` or ``simulated``.
+"""
 
 from __future__ import annotations
 
@@ -8,8 +16,11 @@ import numpy as np
 from pydantic import ValidationError
 
 from legforge.api.errors import UserError
+from legforge.config.overrides import override
 from legforge.config.schema import Experiment, experiment_model
 from legforge.learn.checkpoints import load_checkpoint
+
+AUTO = "auto"  # policy: auto (or no policy:) takes the shipped meta-policy that fits
 
 
 @dataclass
@@ -25,6 +36,11 @@ class Policy:
     def path(self) -> str:
         return self.payload["path"]
 
+    @property
+    def trained_over(self) -> dict[str, tuple[float, float]]:
+        """Each design parameter's trained range, ``{name: (low, high)}``."""
+        return {d["name"]: (d["low"], d["high"]) for d in self.payload["design_space"]}
+
 
 def load_policy(name_or_path) -> Policy:
     payload = load_checkpoint(name_or_path)
@@ -38,6 +54,72 @@ def load_policy(name_or_path) -> Policy:
             f"({exc.error_count()} errors, first: {exc.errors()[0]['msg']})."
         ) from None
     return Policy(payload, exp)
+
+
+def resolve(exp: Experiment, name: str | None = None, source: str = "the experiment"):
+    """The policy that scores ``exp``'s designs (``name``, else ``exp.policy``, else the
+    shipped meta-policy that fits) and the experiment as simulated with it:
+    ``(Policy, Experiment)``. Refuses a policy for another robot or design space, or
+    trained over a narrower range, and a key that contradicts the policy."""
+    name = name or exp.policy
+    if name in (None, AUTO):
+        from legforge.learn.cards import auto_policy
+
+        name = auto_policy(exp, source)
+    policy = load_policy(name)
+    check_fits(policy, exp)
+    resolved = simulated(policy, exp, source)
+    return policy, override(resolved, {"policy": name}, f"policy {name}")
+
+
+def check_fits(policy: Policy, exp: Experiment) -> None:
+    trained = list(policy.trained_over)
+    if policy.experiment.robot.type != exp.robot.type or trained != exp.design_names:
+        raise UserError(
+            f"policy {policy.path} was trained for {policy.experiment.robot.type} over "
+            f"({', '.join(trained)}); this experiment is {exp.robot.type} over "
+            f"({', '.join(exp.design_names)})."
+        )
+    for entry in exp.robot.design:
+        low, high = policy.trained_over[entry.name]
+        if entry.low < low - 1e-9 or entry.high > high + 1e-9:
+            raise UserError(
+                f"robot.design {entry.name}: the bounds [{entry.low:g}, {entry.high:g}] reach "
+                f"outside [{low:g}, {high:g}], the range policy {policy.path} was trained over; "
+                "the policy has never seen those designs. Keep the bounds within it, or train "
+                "a policy over the wider range."
+            )
+
+
+# what a policy fixes, by section (None: every key); its robot's design space is the user's
+_FIXED = {"environment": None, "robot": None, "training": ("hidden_dims",)}
+_OPEN = ("type", "design")
+
+
+def simulated(policy: Policy, exp: Experiment | None = None, source: str = "the experiment"):
+    """``exp`` as simulated under ``policy`` (without ``exp``, the policy's own
+    experiment): the policy's environment, robot options and network, and every other key
+    the experiment's. A key the experiment sets that contradicts the policy is an error."""
+    if exp is None:
+        return policy.experiment
+    trained = policy.experiment.model_dump(mode="json")
+    given = exp.model_dump(mode="json")
+    changes = {}
+    for section, fixed in _FIXED.items():
+        model = getattr(exp, section, None)
+        if model is None or trained.get(section) is None:
+            continue
+        keys = [k for k in trained[section] if k not in _OPEN] if fixed is None else fixed
+        for key in keys:
+            if key in model.model_fields_set and given[section].get(key) != trained[section][key]:
+                raise UserError(
+                    f"{source}: {section}.{key} is {given[section].get(key)!r}, but policy "
+                    f"{policy.path} was trained with {trained[section][key]!r}, and a policy is "
+                    f"simulated under what it was trained under. Leave {section}.{key} out "
+                    "(the policy's value is used) or name a policy trained with yours."
+                )
+        changes[section] = {k: trained[section][k] for k in keys if k in trained[section]}
+    return override(exp, changes, f"policy {policy.path}")
 
 
 def design_with(dims, values: dict[str, float]) -> np.ndarray:

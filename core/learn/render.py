@@ -12,6 +12,7 @@ import numpy as np
 
 from legforge.api.errors import UserError
 from legforge.config.overrides import with_terrain
+from legforge.learn.policy import simulated
 
 FORMATS = (".gif", ".mp4")
 
@@ -39,7 +40,7 @@ def render_clip(
         raise UserError(f"--out {out}: write a .gif or an .mp4 file.")
     if out.suffix.lower() == ".mp4" and (width % 16 or height % 16):
         raise UserError(f"MP4 frames need sizes divisible by 16; got {width} x {height}.")
-    exp = with_terrain(policy.experiment, terrain)
+    exp = with_terrain(simulated(policy), terrain)
     labels = labels or [""] * len(designs)
     clips = [
         _frames(policy, exp, d, label, seconds, command, width, height, fps, seed)

@@ -62,15 +62,16 @@ class RunFolder:
                 f"{self.path} already holds a run; use --resume {self.path} or another --out."
             )
 
-    def create(self, config: dict) -> None:
-        """Make the folder and record the run's config (optimisations: an empty
-        ``evaluations.jsonl`` too); a folder that holds a run already is refused."""
+    def create(self, config: dict, given: dict | None = None) -> None:
+        """Make the folder and record the run's config (the experiment as simulated;
+        ``given``, the keys the user gave, in ``experiment.yaml``); a folder that holds a
+        run already is refused."""
         self.check_new()
         try:
             self.path.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise UserError(f"cannot write the run folder {self.path}: {exc.strerror}.") from None
-        self.write_config(config)
+        self.write_config(config, given)
         self.record_start(config)
 
     def record_start(self, config: dict) -> None:
@@ -106,8 +107,13 @@ class RunFolder:
             logger.removeHandler(handler)
             handler.close()
 
-    def write_config(self, config: dict) -> None:
+    def write_config(self, config: dict, given: dict | None = None) -> None:
+        """``config.yaml``: the experiment exactly as simulated (the policy's environment,
+        robot options and network in); ``experiment.yaml``: the experiment as the user gave
+        it (their keys only)."""
         self.write_text("config.yaml", yaml.safe_dump(config, sort_keys=False))
+        if given is not None:
+            self.write_text("experiment.yaml", yaml.safe_dump(given, sort_keys=False))
 
     def start_evaluations(self) -> None:
         try:
@@ -131,7 +137,9 @@ class RunFolder:
             )
         return self.last_checkpoint
 
-    def check_config(self, config: dict) -> None:
+    def check_config(self, config: dict, before: dict | None = None) -> None:
+        """Refuse a resume whose experiment differs from the run's (``before``: the same
+        experiment as an older legforge recorded it, also accepted)."""
         path = self.path / "config.yaml"
         if not path.exists():
             raise UserError(f"--resume {self.path}: no config.yaml there; not a legforge run.")
@@ -145,7 +153,7 @@ class RunFolder:
                 f"against the experiment. Restore it (it is the experiment the run was started "
                 "with, as `legforge validate` resolves it) or start a new run."
             )
-        if saved != config:
+        if saved != config and saved != before:
             keys = sorted(k for k in set(saved) | set(config) if saved.get(k) != config.get(k))
             raise UserError(
                 f"--resume {self.path}: the run was made from a different experiment "

@@ -18,7 +18,7 @@ from ..conftest import EXAMPLES
 
 SOURCES = [
     EXAMPLES / "quickstart.yaml",
-    EXAMPLES / "train_meta_2d.yaml",
+    EXAMPLES / "train_reptile_2d.yaml",
     EXAMPLES / "paper" / "4d_C_v_hills_mid.yaml",
 ]
 PARSED = [yaml.safe_load(p.read_text()) for p in SOURCES]

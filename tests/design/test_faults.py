@@ -91,8 +91,8 @@ def _with_faults(monkeypatch, marks, times, first=0):
     real = optimization._setup
 
     def faulty(*args, **kwargs):
-        setup, policy = real(*args, **kwargs)
-        return KillWorker(setup, marks, times, first), policy
+        setup, policy, exp = real(*args, **kwargs)
+        return KillWorker(setup, marks, times, first), policy, exp
 
     monkeypatch.setattr(optimization, "_setup", faulty)
 

@@ -158,7 +158,7 @@ def test_validate_refuses_choices_outside_the_named_policys_range(write_yaml):
 
     text = VALID.replace(
         "    - type: shank_length_scale\n",
-        "    - {type: shank_length_scale, choices: [0.5, 1.0]}\npolicy: custom_quadruped-2d-flat\n",
+        "    - {type: shank_length_scale, choices: [0.5, 1.0]}\npolicy: custom_quadruped-2d\n",
     )
     r = run_cli("validate", write_yaml(text))
     assert r.returncode == 2 and "key policy" in r.stderr and "reach outside [0.6, 1.4]" in r.stderr

@@ -11,7 +11,7 @@ from legforge.config.loader import load_experiment
 from legforge.config.overrides import with_algorithm
 from legforge.learn.adaptation import Adapter, adapt_together, evaluate_policy
 from legforge.learn.checkpoints import SHIPPED_DIR, load_checkpoint, save_checkpoint
-from legforge.learn.policy import load_policy
+from legforge.learn.policy import load_policy, resolve
 from legforge.learn.ppo import Learner
 from legforge.learn.training import TrainingRun, fit_inputs, open_run, train
 from legforge.sim.builders import model_factory
@@ -354,7 +354,7 @@ def test_shipped_policy_loads_by_name():
     r = run_cli(
         "evaluate",
         "--policy",
-        "custom_quadruped-2d-flat",
+        "custom_quadruped-2d",
         "--episodes",
         "2",
         "--seconds",
@@ -363,9 +363,9 @@ def test_shipped_policy_loads_by_name():
     )
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
-    assert out["policy"].endswith("custom_quadruped-2d-flat.pt") and out["episodes"] == 2
+    assert out["policy"].endswith("custom_quadruped-2d.pt") and out["episodes"] == 2
     r = run_cli("evaluate", "--policy", "custom_quadruped-2d-flt")
-    shipped = "shipped: anymal_b, anymal_b-flat, anymal_b-naive, custom_quadruped-2d, "
+    shipped = "shipped: anymal_b, anymal_b-naive, custom_quadruped-2d, "
     assert r.returncode == 2 and shipped in r.stderr
 
 
@@ -373,26 +373,23 @@ def test_shipped_policy_loads_by_name():
     "path", sorted(EXAMPLES.rglob("*.yaml")), ids=lambda p: str(p.relative_to(EXAMPLES))
 )
 def test_every_policy_an_example_names_ships_and_fits_it(path):
-    """An example's policies are shipped; those it scores with are for its robot and design
-    (a training's start policy may be another's: fit_inputs, the anymal_b run), and a
-    comparison's are of its environment."""
+    """An example's policies are shipped (a training may start from an earlier stage's run
+    folder, its lineage); those it scores with fit it and none of its keys contradicts them
+    (a training's start policy may be another's: fit_inputs, the anymal_b run)."""
     data = yaml.safe_load(path.read_text())
     compare = data.get("compare") or {}
     scored = [data.get("policy"), compare.get("meta"), compare.get("naive")]
     at_own_design = compare.get("specialised", [])
-    start = [(data.get("training") or {}).get("init_policy")]
-    dims = [d["type"] for d in data["robot"]["design"]]
-    for name in filter(None, scored + at_own_design + start):
+    start = (data.get("training") or {}).get("init_policy")
+    exp = load_experiment(path)
+    for name in filter(None, scored + at_own_design):
         policy = load_policy(name)
         assert Path(policy.path).parent == SHIPPED_DIR, name
-        if name in scored + at_own_design:
-            assert policy.experiment.robot.type == data["robot"]["type"], name
+        assert policy.experiment.robot.type == data["robot"]["type"], name
         if name in scored:
-            assert [d["name"] for d in policy.payload["design_space"]] == dims, name
-    if compare:  # compare scores every policy under the file's environment: theirs
-        environment = load_experiment(path).environment
-        for name in filter(None, [compare.get("meta"), compare.get("naive"), *at_own_design]):
-            assert load_policy(name).experiment.environment == environment, name
+            resolve(exp, name, str(path))  # fits, and no key contradicts it
+    if start and not start.startswith("~"):
+        assert Path(load_policy(start).path).parent == SHIPPED_DIR, start
 
 
 def test_training_mixes_terrains_and_starts_from_another_policy(tiny, tmp_path):
@@ -593,7 +590,7 @@ def test_a_policy_is_scored_under_the_environment_and_gains_it_was_trained_with(
     run_dir, _ = open_run(exp, path, tmp_path / "run", None)
     train(exp, run_dir)
     _, plain = tiny()  # an optimisation file: the paper's environment, fixed gains
-    setup, _ = _setup(plain, str(run_dir))
+    setup, _, _ = _setup(plain, str(run_dir))
     assert setup.experiment["environment"]["preset"] == "sharp"
     assert setup.experiment["robot"]["pd_gains"] == "scaled"
     assert setup.experiment["robot"]["design"] == plain.model_dump(mode="json")["robot"]["design"]
@@ -685,5 +682,5 @@ def test_evaluate_the_generator_alone(tiny):
         assert result["policy"].startswith("zero actions under") and "adapted" not in result
         errors[stride] = result["steady_vel_error_mps"]
     assert errors[False] > 0.45 and errors[True] < 0.35, errors  # 0.5 m/s commanded
-    r = run_cli("evaluate", "--generator", path, "--policy", "custom_quadruped-2d-flat")
+    r = run_cli("evaluate", "--generator", path, "--policy", "custom_quadruped-2d")
     assert r.returncode == 2 and "either --policy P or --generator FILE" in r.stderr

@@ -1,0 +1,72 @@
+"""``legforge policies``: the shipped policies and their cards."""
+
+from __future__ import annotations
+
+import json
+
+import typer
+from rich.table import Table
+
+from legforge.api.errors import UserError
+from legforge.cli import app, console, fail
+
+
+@app.command()
+def policies(
+    name: str = typer.Argument(None, help="A shipped policy's name: show its whole card."),
+    as_json: bool = typer.Option(False, "--json", help="Print the cards as JSON."),
+    markdown: bool = typer.Option(
+        False, "--markdown", help="Print MODELS.md's table of shipped policies."
+    ),
+):
+    """The shipped policies: what each is for, how it was made and how well it does."""
+    from legforge.learn.cards import describe, markdown_table, shipped_names
+
+    try:
+        if markdown:
+            typer.echo(markdown_table(), nl=False)
+            return
+        cards = [describe(name)] if name else [describe(n) for n in shipped_names()]
+    except UserError as exc:
+        fail(exc)
+    if as_json:
+        typer.echo(json.dumps(cards if not name else cards[0], indent=2))
+    elif name:
+        _show(cards[0])
+    else:
+        table = Table("policy", "role", "robot", "design", "terrains", "samples", "twin")
+        for column in (table.columns[0], table.columns[-1]):  # names whole, never cut
+            column.no_wrap, column.min_width = True, max(len(n) for n in shipped_names())
+        for c in cards:
+            table.add_row(
+                c["name"],
+                c["role"],
+                c["robot"],
+                f"{len(c['design_space'])}-D",
+                ", ".join(dict.fromkeys(c["terrains"])),
+                f"{c['samples'] / 1e6:.1f}M",
+                c.get("twin", ""),
+            )
+        console.print(table)
+
+
+def _show(c: dict) -> None:
+    say = lambda text: console.print(text, highlight=False)  # noqa: E731
+    say(f"[bold]{c['name']}[/] ({c['role']}): {c['summary']}")
+    if c.get("twin"):
+        say(f"naive twin at equal samples: {c['twin']}")
+    say(f"robot {c['robot']} ({', '.join(f'{k} {v}' for k, v in c['robot_options'].items())})")
+    for d in c["design_space"]:
+        say(f"  {d['name']} in [{d['low']:g}, {d['high']:g}], nominal {d['nominal']:g}")
+    say(f"terrains {', '.join(c['terrains'])}; algorithm {c['algorithm']}; network {c['network']}")
+    env = ", ".join(f"{k} {v}" for k, v in c["environment"].items())
+    say(f"environment: {env}")
+    say(f"lineage ({c['samples'] / 1e6:.2f}M samples in all):")
+    for i, stage in enumerate(c["lineage"], 1):
+        samples = f" ({stage['samples'] / 1e6:.2f}M samples)" if stage.get("samples") else ""
+        say(f"  {i}. {stage['command']}{samples}")
+    if c.get("figures"):
+        say("figures:")
+        for f in c["figures"]:
+            say(f"  {f['what']}: {f['value']}\n    ({f['command']})")
+    say(f"file {c['path']}")

@@ -1,0 +1,51 @@
+"""``legforge reproduce``: a folder of experiment files run to the end, in pieces."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from legforge.api.errors import UserError
+from legforge.cli import app, console, fail
+
+
+@app.command()
+def reproduce(
+    directory: Path = typer.Argument(..., help="A folder of experiment files (examples/paper)."),
+    out: Path = typer.Option(
+        Path("~/legforge-runs/paper"), help="Where the matrix's folders and table go."
+    ),
+    budget: str = typer.Option(
+        "paper", help="Optimiser budget: paper (each file's own) or GxP, e.g. 10x12."
+    ),
+    seeds: int = typer.Option(2, help="Seeds of each terrain's cost map."),
+    grid: int = typer.Option(9, help="Cost map size per axis (2-D files)."),
+    only: str = typer.Option("*", help="Files whose stem matches this pattern, e.g. 2d_*_flat."),
+    maps: bool = typer.Option(True, help="Make the terrains' cost maps."),
+    runs: bool = typer.Option(True, help="Run the files' optimisations."),
+    dry_run: bool = typer.Option(False, "--list", help="List the jobs and what is done; run none."),
+):
+    """Run every file of a folder (cost maps per terrain, every optimisation), skipping what
+    is finished and resuming what was killed; writes reproduce.md and reproduce.json."""
+    from legforge.design.reproduce import plan, run_matrix, table
+
+    def progress(i, total, job, done):
+        state = "done" if done else "running"
+        console.print(f"[{i + 1}/{total}] {job.kind} {job.name}: {state}", highlight=False)
+
+    try:
+        jobs = plan(directory, budget=budget, seeds=seeds, only=only, maps=maps, runs=runs)
+        if dry_run:
+            root = out.expanduser()
+            for job in jobs:
+                folder = root / ("maps" if job.kind == "map" else "runs") / job.name
+                mark = "costmap.json" if job.kind == "map" else "summary.json"
+                said = "done" if (folder / mark).exists() else "to run"
+                console.print(f"{job.kind} {job.name}: {said}", highlight=False)
+            return
+        result = run_matrix(jobs, out, grid=grid, progress=progress)
+    except UserError as exc:
+        fail(exc)
+    console.print(table(result), highlight=False)
+    console.print(f"table and results in {out.expanduser()} (reproduce.md, reproduce.json)")

@@ -1,0 +1,219 @@
+"""``legforge reproduce DIR``: a folder of experiment files (the paper's, examples/paper)
+run to the end, in pieces.
+
+Two kinds of job, each with its own folder under ``out``:
+- ``maps/<terrain>-seed<k>``: for the 2-D files, one cost map per terrain and seed, which
+  scores every objective of that terrain's files (C_v, C_tau and C_p) in one set of
+  rollouts; the optimum of each objective is read off the mean over seeds, with the
+  improvement over the nominal design paired by seed (95% interval);
+- ``runs/<file stem>``: every file's optimisation, at its own budget or at ``budget``
+  (generations x population), with its verdict; on 2-D, its path drawn on the terrain's map.
+A job whose result file exists is skipped; an optimisation killed part-way resumes from its
+evaluations. So a rerun of the same command continues the matrix where it stopped.
+``reproduce.json`` and ``reproduce.md`` (the table) are written after every job.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from legforge.api.errors import UserError
+from legforge.config.loader import load_experiment
+from legforge.config.overrides import override
+from legforge.config.schema import Experiment
+from legforge.design.verdict import interval
+from legforge.runs.folder import RunFolder
+
+MAP_OBJECTIVES = ("C_v", "C_tau", "C_p")
+
+
+@dataclass
+class Job:
+    kind: str  # "map" or "run"
+    name: str  # its folder under maps/ or runs/
+    exp: Experiment
+    terrain: str  # the terrain's key, e.g. steps-hard
+
+
+def terrain_key(exp: Experiment) -> str:
+    preset = getattr(exp.terrain, "preset", None)
+    return exp.terrain.type + (f"-{preset}" if preset and exp.terrain.type != "flat" else "")
+
+
+def plan(
+    directory: Path,
+    *,
+    budget: str | None = None,
+    seeds: int = 2,
+    only: str = "*",
+    maps: bool = True,
+    runs: bool = True,
+) -> list[Job]:
+    """Every job of the matrix, maps first (a run's path is drawn on its map)."""
+    files = sorted(Path(directory).expanduser().glob(f"{only}.yaml"))
+    if not files:
+        raise UserError(f"reproduce {directory}: no experiment file matches {only}.yaml there.")
+    exps = [(f, load_experiment(f)) for f in files]
+    jobs: list[Job] = []
+    if maps:
+        terrains: dict[str, Experiment] = {}
+        for _, exp in exps:
+            if len(exp.design_names) == 2:
+                terrains.setdefault(f"{exp.robot.type}-{terrain_key(exp)}", exp)
+        for key, exp in terrains.items():
+            for k in range(seeds):
+                seeded = override(exp, {"seed": exp.seed + k}, f"reproduce seed {k}")
+                jobs.append(Job("map", f"{key}-seed{exp.seed + k}", seeded, key))
+    if runs:
+        for f, exp in exps:
+            sized = _sized(exp, budget, f)
+            jobs.append(Job("run", f.stem, sized, f"{exp.robot.type}-{terrain_key(exp)}"))
+    return jobs
+
+
+def _sized(exp: Experiment, budget: str | None, path: Path) -> Experiment:
+    if budget in (None, "paper"):
+        return exp
+    generations, _, population = budget.lower().partition("x")
+    try:
+        size = {"generations": int(generations), "population": int(population)}
+    except ValueError:
+        raise UserError(
+            f"--budget {budget}: write paper (each file's own) or GENERATIONSxPOPULATION, "
+            "e.g. 10x12."
+        ) from None
+    return override(exp, {"optimizer": size}, f"--budget {budget} ({path})")
+
+
+def run_matrix(jobs: list[Job], out: Path, grid: int = 9, progress=None) -> dict:
+    """Run every job not finished yet; returns (and writes) the matrix's results."""
+    from legforge.design.costmap import costmap
+    from legforge.design.optimization import optimize
+    from legforge.design.report import report
+
+    out = Path(out).expanduser()
+    out.mkdir(parents=True, exist_ok=True)
+    state = RunFolder(out)
+    walls = (state.read_json("reproduce.json", derived=True) or {}).get("wall_s", {})
+    for i, job in enumerate(jobs):
+        folder = out / ("maps" if job.kind == "map" else "runs") / job.name
+        done = (folder / ("costmap.json" if job.kind == "map" else "summary.json")).exists()
+        if progress:
+            progress(i, len(jobs), job, done)
+        if done:
+            continue
+        start = time.perf_counter()
+        if job.kind == "map":
+            costmap(job.exp, folder, (grid, grid), objectives=list(MAP_OBJECTIVES))
+        else:
+            resume = (folder / "config.yaml").exists()
+            optimize(job.exp, folder, resume=resume)
+            maps = sorted((out / "maps").glob(f"{job.terrain}-seed*/costmap.json"))
+            report(folder, maps[0].parent if maps else None)  # its path on the map
+        walls[job.name] = walls.get(job.name, 0.0) + time.perf_counter() - start
+        state.write_json("reproduce.json", collect(jobs, out, walls))
+    result = collect(jobs, out, walls)
+    state.write_json("reproduce.json", result)
+    state.write_text("reproduce.md", table(result))
+    return result
+
+
+def collect(jobs: list[Job], out: Path, walls: dict) -> dict:
+    """What is finished so far: each terrain's map optima, each run's answer."""
+    maps: dict[str, list[dict]] = {}
+    for job in (j for j in jobs if j.kind == "map"):
+        data = RunFolder(out / "maps" / job.name).read_json("costmap.json", derived=True)
+        if data is not None:
+            maps.setdefault(job.terrain, []).append(data)
+    runs = {}
+    for job in (j for j in jobs if j.kind == "run"):
+        folder = RunFolder(out / "runs" / job.name)
+        summary = folder.read_json("summary.json", derived=True)
+        if summary is not None:
+            verify = folder.read_json("verify.json", derived=True)
+            runs[job.name] = {
+                "terrain": job.terrain,
+                "objective": summary["objective"],
+                "best_design": summary.get("best_design"),
+                "improvement_percent": summary.get("improvement_percent"),
+                "verdict": (summary.get("verdict") or {}).get("improvement_percent"),
+                "verified": None if verify is None else verify["established"],
+                "wall_s": walls.get(job.name),
+            }
+    return {
+        "maps": {key: map_optima(data) for key, data in maps.items()},
+        "runs": runs,
+        "wall_s": walls,
+    }
+
+
+def map_optima(maps: list[dict]) -> dict:
+    """Per objective: the cell of the lowest mean over the maps' seeds, and its improvement
+    over the nominal cell, paired by seed (mean and 95% interval, percent)."""
+    first = maps[0]
+    axes = [np.asarray(a) for a in first["axes"]]
+    nominal = [int(np.argmin(np.abs(a - n))) for a, n in zip(axes, first["nominal"], strict=True)]
+    out = {"seeds": len(maps), "names": first["names"]}
+    for name in first["objectives"]:
+        costs = np.array([m["costs"][name] for m in maps], dtype=float)  # (seeds, ny, nx)
+        mean = np.nanmean(costs, axis=0)
+        iy, ix = np.unravel_index(np.nanargmin(mean), mean.shape)
+        at_nominal = costs[:, nominal[1], nominal[0]]
+        gain = 100.0 * (at_nominal - costs[:, iy, ix]) / at_nominal
+        m, low, high = interval(gain)
+        out[name] = {
+            "optimum": [float(axes[0][ix]), float(axes[1][iy])],
+            "cost": float(mean[iy, ix]),
+            "nominal_cost": float(np.mean(at_nominal)),
+            "improvement_percent": {"mean": m, "low": low, "high": high},
+            "seed_std_at_nominal": float(np.std(at_nominal, ddof=1)) if len(maps) > 1 else None,
+            "spread_over_designs": float(np.nanmax(mean) - np.nanmin(mean)),
+        }
+    return out
+
+
+def _pct(v: dict | None) -> str:
+    if not v:
+        return "-"
+    if v.get("low") is None or np.isnan(v["low"]):
+        return f"{v['mean']:.1f}%"
+    return f"{v['mean']:.1f}% [{v['low']:.1f}, {v['high']:.1f}]"
+
+
+def table(result: dict) -> str:
+    """reproduce.md: the maps' optima per terrain, then one row per experiment."""
+    lines = [
+        "| terrain | objective | map optimum | improvement over nominal (seed interval) "
+        "| seed std at nominal | spread over designs |",
+        "| --- | --- | --- | --- | ---: | ---: |",
+    ]
+    for key, optima in result["maps"].items():
+        for name in MAP_OBJECTIVES:
+            if name in optima:
+                o = optima[name]
+                std = o["seed_std_at_nominal"]
+                lines.append(
+                    f"| {key} ({optima['seeds']} seeds) | {name} | ({o['optimum'][0]:.2f}, "
+                    f"{o['optimum'][1]:.2f}) | {_pct(o['improvement_percent'])} | "
+                    f"{'-' if std is None else f'{std:.3g}'} | {o['spread_over_designs']:.3g} |"
+                )
+    lines += [
+        "",
+        "| experiment | optimum | improvement (its seed) | verdict on fresh seeds | verified "
+        "| wall time |",
+        "| --- | --- | ---: | --- | --- | ---: |",
+    ]
+    for name, r in result["runs"].items():
+        best = ", ".join(f"{v:.3f}" for v in (r["best_design"] or {}).values())
+        verified = {None: "not yet", True: "yes", False: "no"}[r["verified"]]
+        wall = f"{r['wall_s'] / 60:.0f} min" if r["wall_s"] else "-"
+        imp = r["improvement_percent"]
+        lines.append(
+            f"| {name} | ({best}) | {'-' if imp is None else f'{imp:.1f}%'} | "
+            f"{_pct(r['verdict'])} | {verified} | {wall} |"
+        )
+    return "\n".join(lines) + "\n"

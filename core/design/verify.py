@@ -1,0 +1,143 @@
+"""``legforge verify RUN``: does the optimum still win when each design has its own controller?
+
+An optimisation scores every design with one meta-policy, adapted in a few updates. A
+design can then win because the policy happens to walk it well, not because it is better.
+The check the paper skipped: from the same meta-policy, fine-tune a specialised policy at
+the best design and another at the nominal design (equal samples, the run's environment,
+terrain and robot options), then score both on fresh seeds under the run's objective, each
+on its own design, with no further adaptation. The improvement, paired by seed with a 95%
+interval as in the verdict, goes to ``verify.json`` in the run folder.
+
+Each fine-tune is a training run folder under ``RUN/verify/`` (best, nominal): a killed
+verify resumes them, and a finished one is not trained again.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from legforge.api.errors import UserError
+from legforge.config.overrides import override, with_algorithm, with_nominal
+from legforge.config.schema import Experiment, experiment_model
+from legforge.design.generation import EvaluatorSetup
+from legforge.design.verdict import verdict, verify_seeds
+from legforge.learn.checkpoints import load_checkpoint
+from legforge.learn.policy import load_policy
+from legforge.learn.training import open_run, train
+from legforge.runs.folder import RunFolder
+
+ITERATIONS = 100  # PPO updates per fine-tune (2.56M samples at 512 x 50; BENCHMARKS.md)
+
+
+def verify(
+    run_dir: Path, iterations: int = ITERATIONS, seeds: int | None = None, progress=None
+) -> dict:
+    """Fine-tune at the best and the nominal design and score both on fresh seeds;
+    ``progress(label, report)`` is called after each PPO update of each fine-tune."""
+    folder = RunFolder(run_dir)
+    exp, summary = _run(folder)
+    if iterations < 1:
+        raise UserError(f"--iterations {iterations}: give at least 1 PPO update per fine-tune.")
+    names = exp.design_names
+    designs = {
+        "best": [summary["best_design"][n] for n in names],
+        "nominal": [summary["nominal_design"][n] for n in names],
+    }
+    weights = {}
+    for label, design in designs.items():
+        tuned = fine_tune_experiment(exp, design, iterations)
+        last = _fine_tune(tuned, folder.path / "verify" / label, progress, label)
+        payload = load_checkpoint(last)
+        weights[label] = {"actor": payload["actor"], "critic": payload["critic"]}
+    count = exp.evaluation.verify_seeds if seeds is None else seeds
+    if count < 1:
+        raise UserError(f"--seeds {count}: give at least 1 fresh seed (2 or more for an interval).")
+    fresh = verify_seeds(exp.seed, count)
+    scorers = {label: _scorer(exp, w) for label, w in weights.items()}
+
+    def score(pair, seed):  # each design with its own controller, on the same seed
+        return [
+            scorers[label].evaluate([np.array(d)], seed)[0]["cost"]
+            for label, d in zip(designs, pair, strict=True)
+        ]
+
+    result = {
+        "objective": exp.objective_names[0],
+        "best_design": designs["best"],
+        "nominal_design": designs["nominal"],
+        "fine_tune": {
+            "iterations": iterations,
+            "samples": iterations * exp.training.num_envs * exp.training.steps_per_env,
+            "from": exp.policy,
+        },
+        **verdict(score, designs["best"], designs["nominal"], [], fresh),
+    }
+    result.pop("runners_up")
+    result["meta_verdict"] = summary.get("verdict", {}).get("improvement_percent")
+    folder.write_json("verify.json", result)
+    return result
+
+
+def _run(folder: RunFolder) -> tuple[Experiment, dict]:
+    """The run's experiment as it was simulated and its summary, or why there are none."""
+    config, summary = folder.path / "config.yaml", folder.read_json("summary.json", derived=True)
+    if not config.exists() or summary is None or "best_design" not in summary:
+        raise UserError(
+            f"verify {folder.path}: no finished optimisation there (config.yaml and "
+            "summary.json with a best design); give the folder of a `legforge optimize` or "
+            "`legforge run` that finished, or resume it first."
+        )
+    if "pareto_front" in summary:
+        raise UserError(
+            f"verify {folder.path}: a multi-objective run has a front, not one best design; "
+            "verify the single-objective run of the cost you care about."
+        )
+    exp = experiment_model().model_validate(yaml.safe_load(config.read_text()))
+    if not exp.policy:
+        raise UserError(f"verify {folder.path}: its config.yaml names no policy to start from.")
+    load_policy(exp.policy)  # a policy moved or deleted since: said here, before any training
+    return exp, summary
+
+
+def fine_tune_experiment(exp: Experiment, design: list[float], iterations: int) -> Experiment:
+    """A specialised training at ``design`` from the run's policy, on the run's terrain."""
+    tuned = with_algorithm(exp, "specialised")
+    tuned = override(
+        tuned,
+        {"training": {"iterations": iterations, "init_policy": exp.policy, "terrains": None}},
+        "verify",
+    )
+    sets = [f"{n}={v!r}" for n, v in zip(exp.design_names, design, strict=True)]
+    return with_nominal(tuned, sets)
+
+
+def _fine_tune(exp: Experiment, out: Path, progress, label: str) -> Path:
+    folder = RunFolder(out)
+    if folder.last_checkpoint.exists():
+        if load_checkpoint(folder.last_checkpoint)["iteration"] >= exp.training.iterations:
+            return folder.last_checkpoint  # finished before
+        out, payload = open_run(exp, out / "config.yaml", None, out)
+        return train(exp, out, resume=payload, progress=_tagged(progress, label))
+    if out.exists():  # killed before its first checkpoint: nothing to keep
+        import shutil
+
+        shutil.rmtree(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out, _ = open_run(exp, out / "config.yaml", out, None)
+    return train(exp, out, progress=_tagged(progress, label))
+
+
+def _tagged(progress, label: str):
+    return None if progress is None else (lambda report: progress(label, report))
+
+
+def _scorer(exp: Experiment, weights: dict):
+    """The run's scoring of one design under ``weights``, as trained (no adaptation)."""
+    data = override(exp, {"adaptation": {"updates": 0}}, "verify").model_dump(mode="json")
+    objectives = [o.model_dump(mode="json") for o in exp.objectives]
+    trained = {d.name: (d.low, d.high) for d in exp.robot.design}
+    trained.update(load_policy(exp.policy).trained_over)
+    return EvaluatorSetup(data, weights, objectives, trained)().evaluator

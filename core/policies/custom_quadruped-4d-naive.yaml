@@ -1,0 +1,18 @@
+role: naive
+summary: 'Plain PPO over thigh and shank scale and hip and knee gear ratios on flat ground, hills
+  and steps: the naive twin of custom_quadruped-4d at about equal samples.'
+lineage:
+- file: examples/train_naive_2d.yaml
+  command: legforge train examples/train_naive_2d.yaml --out ~/legforge-runs/naive-2d
+  samples: 25600000
+- file: examples/train_naive_2d_terrain.yaml
+  command: legforge train examples/train_naive_2d_terrain.yaml --out ~/legforge-runs/naive-2d-terrain
+  samples: 17920000
+- file: examples/train_naive_4d_terrain.yaml
+  command: legforge train examples/train_naive_4d_terrain.yaml --out ~/legforge-runs/naive-4d-terrain
+  samples: 15360000
+figures:
+- what: flat ground, 16 Latin-hypercube designs, steady velocity error after adaptation (mean
+    / worst)
+  value: 0.105 / 0.127 m/s
+  command: legforge compare examples/compare_4d.yaml

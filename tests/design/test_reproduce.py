@@ -1,0 +1,58 @@
+"""``legforge reproduce``: a folder of files run to the end in pieces: a cost map per
+terrain and seed, every optimisation, a table; a rerun skips what is finished."""
+
+import json
+
+import yaml
+
+from legforge.design.reproduce import map_optima
+
+from ..conftest import TRAIN, run_cli
+
+
+def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy, tmp_path):
+    papers = tmp_path / "paper"
+    papers.mkdir()
+    for cost in ("C_v", "C_tau"):
+        data = {**TRAIN, "objective": {"type": cost}, "policy": str(meta_policy)}
+        (papers / f"2d_{cost}_flat.yaml").write_text(yaml.safe_dump(data))
+    out = tmp_path / "matrix"
+    args = ("reproduce", papers, "--out", out, "--budget", "1x3", "--seeds", 2, "--grid", 2)
+    r = run_cli(*args)
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in (out / "maps").iterdir()) == [
+        "custom_quadruped-flat-seed2",
+        "custom_quadruped-flat-seed3",
+    ]
+    result = json.loads((out / "reproduce.json").read_text())
+    optima = result["maps"]["custom_quadruped-flat"]
+    assert optima["seeds"] == 2 and set(optima) >= {"C_v", "C_tau", "C_p"}
+    assert set(result["runs"]) == {"2d_C_v_flat", "2d_C_tau_flat"}
+    run = json.loads((out / "runs" / "2d_C_v_flat" / "summary.json").read_text())
+    assert run["evaluations"] == 3  # the budget: 1 generation of 3
+    assert (out / "runs" / "2d_C_v_flat" / "designs_on_costmap.png").exists()
+    md = (out / "reproduce.md").read_text()
+    assert "| custom_quadruped-flat (2 seeds) | C_v |" in md and "| 2d_C_tau_flat |" in md
+    (out / "runs" / "2d_C_tau_flat" / "summary.json").unlink()  # as if killed at its end
+    r = run_cli(*args)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.count(": done") == 3 and "run 2d_C_tau_flat: running" in r.stdout
+    assert (out / "runs" / "2d_C_tau_flat" / "summary.json").exists()
+    r = run_cli("reproduce", papers, "--out", out, "--budget", "lots")
+    assert r.returncode == 2 and "GENERATIONSxPOPULATION" in r.stderr
+
+
+def test_map_optima_pairs_the_seeds():
+    def grid(scale):  # the cheapest cell is (1.0, 0.5); each seed scales every cell alike
+        return {
+            "names": ["a", "b"],
+            "axes": [[0.5, 1.0], [0.5, 1.0]],
+            "nominal": [1.0, 1.0],
+            "objectives": ["C_v"],
+            "costs": {"C_v": [[10 * scale, 8 * scale], [11 * scale, 10 * scale]]},
+        }
+
+    o = map_optima([grid(1.0), grid(1.3)])["C_v"]
+    assert o["optimum"] == [1.0, 0.5] and o["nominal_cost"] == 11.5
+    imp = o["improvement_percent"]  # paired by seed: the seeds' scale cancels
+    assert abs(imp["mean"] - 20.0) < 1e-9 and abs(imp["low"] - 20.0) < 1e-9
