@@ -42,3 +42,13 @@ def test_every_command_in_the_readme_exists():
             checked.append(args)
             assert result.exit_code == 0, (args, result.output)
     assert ["bench", "optimize", "--help"] in checked
+
+
+def test_the_experiment_file_reference_is_the_schemas():
+    """docs/experiment-files.md is what `legforge schema --markdown` prints: regenerate it
+    with that command when a key, default or description changes."""
+    from legforge.config.reference import markdown
+    from legforge.config.schema import experiment_model
+
+    text = (ROOT / "docs" / "experiment-files.md").read_text()
+    assert text == markdown(experiment_model().model_json_schema())

@@ -105,7 +105,11 @@ def validate(file: Path = typer.Argument(..., help="Experiment YAML file.")):
 
 
 @app.command()
-def schema():
+def schema(
+    markdown: bool = typer.Option(
+        False, "--markdown", help="The reference page instead (docs/experiment-files.md)."
+    ),
+):
     """Print the JSON schema of the experiment file format (every installed plugin)."""
     from legforge.config.schema import experiment_model
 
@@ -113,6 +117,11 @@ def schema():
         model = experiment_model()
     except UserError as exc:
         fail(exc)
+    if markdown:
+        from legforge.config.reference import markdown as reference
+
+        typer.echo(reference(model.model_json_schema()), nl=False)
+        return
     typer.echo(json.dumps(model.model_json_schema(), indent=2))
 
 

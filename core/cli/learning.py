@@ -17,8 +17,8 @@ def train(
     file: Path = typer.Argument(..., help="Experiment YAML file."),
     mode: str = typer.Option(
         None,
-        help="Training algorithm: specialised, naive, fomaml (meta is fomaml) or a plugin's "
-        "(default: the file's training.type).",
+        help="Training algorithm: specialised, naive, fomaml, reptile (meta is fomaml) or a "
+        "plugin's (default: the file's training.type).",
     ),
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
     resume: Path = typer.Option(None, help="Continue the run in this folder."),

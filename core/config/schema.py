@@ -171,7 +171,10 @@ class ExperimentBase(Section):
 
     seed: int = Field(0, description="Seed of every random draw of the run.")
     policy: str | None = Field(
-        None, description="Policy checkpoint: a shipped policy's short name or a path."
+        None,
+        description="The policy that scores designs: a shipped policy's name (legforge "
+        "policies), a checkpoint or a run folder; left out or auto: the shipped meta-policy "
+        "whose robot, design space, ranges and terrains cover the experiment.",
     )
     environment: EnvironmentConfig = Field(
         default_factory=EnvironmentConfig,

@@ -25,7 +25,7 @@ from legforge.config.schema import Experiment, experiment_model
 from legforge.design.generation import EvaluatorSetup
 from legforge.design.verdict import verdict, verify_seeds
 from legforge.learn.checkpoints import load_checkpoint
-from legforge.learn.policy import load_policy
+from legforge.learn.policy import load_policy, resolve
 from legforge.learn.training import open_run, train
 from legforge.runs.folder import RunFolder
 
@@ -95,10 +95,16 @@ def _run(folder: RunFolder) -> tuple[Experiment, dict]:
             f"verify {folder.path}: a multi-objective run has a front, not one best design; "
             "verify the single-objective run of the cost you care about."
         )
-    exp = experiment_model().model_validate(yaml.safe_load(config.read_text()))
-    if not exp.policy:
+    data = yaml.safe_load(config.read_text())
+    if not data.get("policy"):
         raise UserError(f"verify {folder.path}: its config.yaml names no policy to start from.")
-    load_policy(exp.policy)  # a policy moved or deleted since: said here, before any training
+    if not (folder.path / "experiment.yaml").exists():
+        # a run of legforge <= 0.1 recorded the file's sections; it simulated the policy's
+        data.pop("environment", None)
+        data["robot"] = {k: data["robot"][k] for k in ("type", "design")}
+        data.get("training", {}).pop("hidden_dims", None)
+    # the policy moved or deleted since, or no longer fitting: said here, before any training
+    _, exp = resolve(experiment_model().model_validate(data), source=str(config))
     return exp, summary
 
 

@@ -319,7 +319,8 @@ def test_compare_and_render_from_tiny_policies(tiny, tmp_path):
     train(with_algorithm(sharp, "specialised"), other)
     path, _ = tiny(adaptation=adaptation, compare={**compare, "specialised": [str(other)]})
     r = run_cli("compare", path, "--out", tmp_path / "mixed", "--grid", "2")
-    assert r.returncode == 2 and "trained under environment" in r.stderr, r.stderr
+    assert r.returncode == 2 and "was trained with environment.preset 'sharp'" in r.stderr
+    assert "compared under the one MDP" in r.stderr
     gif = tmp_path / "clip.gif"
     r = run_cli(
         "render",
