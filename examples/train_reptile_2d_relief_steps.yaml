@@ -3,8 +3,7 @@
 # samples) with half its tasks on steps, as its naive twin's second stage was. The shipped
 # custom_quadruped-2d-relief is the mean of both stages' late checkpoints (MODELS.md):
 #   legforge train examples/train_reptile_2d_relief_steps.yaml \
-#     --out ~/legforge-runs/meta-relief-steps/run \
-#     --init-policy ~/legforge-runs/meta-relief/run
+#     --out ~/legforge-runs/meta-relief-steps/run
 robot:
   type: custom_quadruped
   kp_nm_rad: 300
@@ -29,4 +28,5 @@ training:
     - {type: hills}
     - {type: steps}
     - {type: steps}
+  init_policy: ~/legforge-runs/meta-relief/run  # the first stage's run folder
 seed: 0

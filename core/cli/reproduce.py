@@ -24,6 +24,9 @@ def reproduce(
     only: str = typer.Option("*", help="Files whose stem matches this pattern, e.g. 2d_*_flat."),
     maps: bool = typer.Option(True, help="Make the terrains' cost maps."),
     runs: bool = typer.Option(True, help="Run the files' optimisations."),
+    unadapted: bool = typer.Option(
+        False, help="Each map also without adaptation (updates 0), on the same seeds."
+    ),
     dry_run: bool = typer.Option(False, "--list", help="List the jobs and what is done; run none."),
 ):
     """Run every file of a folder (cost maps per terrain, every optimisation), skipping what
@@ -35,7 +38,15 @@ def reproduce(
         console.print(f"[{i + 1}/{total}] {job.kind} {job.name}: {state}", highlight=False)
 
     try:
-        jobs = plan(directory, budget=budget, seeds=seeds, only=only, maps=maps, runs=runs)
+        jobs = plan(
+            directory,
+            budget=budget,
+            seeds=seeds,
+            only=only,
+            maps=maps,
+            runs=runs,
+            unadapted=unadapted,
+        )
         if dry_run:
             root = out.expanduser()
             for job in jobs:

@@ -52,8 +52,11 @@ def plan(
     only: str = "*",
     maps: bool = True,
     runs: bool = True,
+    unadapted: bool = False,
 ) -> list[Job]:
-    """Every job of the matrix, maps first (a run's path is drawn on its map)."""
+    """Every job of the matrix, maps first (a run's path is drawn on its map); with
+    ``unadapted``, each map also without adaptation (``adaptation.updates: 0``) on the same
+    seeds, to show whether adaptation changes the answer."""
     files = sorted(Path(directory).expanduser().glob(f"{only}.yaml"))
     if not files:
         raise UserError(f"reproduce {directory}: no experiment file matches {only}.yaml there.")
@@ -68,6 +71,10 @@ def plan(
             for k in range(seeds):
                 seeded = override(exp, {"seed": exp.seed + k}, f"reproduce seed {k}")
                 jobs.append(Job("map", f"{key}-seed{exp.seed + k}", seeded, key))
+                if unadapted:
+                    bare = override(seeded, {"adaptation": {"updates": 0}}, "reproduce")
+                    name = f"{key}-unadapted-seed{exp.seed + k}"
+                    jobs.append(Job("map", name, bare, f"{key}-unadapted"))
     if runs:
         for f, exp in exps:
             sized = _sized(exp, budget, f)
@@ -146,9 +153,26 @@ def collect(jobs: list[Job], out: Path, walls: dict) -> dict:
             }
     return {
         "maps": {key: map_optima(data) for key, data in maps.items()},
+        "adaptation": {  # does adaptation change the answer: the maps' rank correlation
+            key: rank_agreement(maps[key], maps[f"{key}-unadapted"])
+            for key in maps
+            if f"{key}-unadapted" in maps
+        },
         "runs": runs,
         "wall_s": walls,
     }
+
+
+def rank_agreement(adapted: list[dict], unadapted: list[dict]) -> dict:
+    """Per objective, Spearman's rank correlation of the two maps' means over seeds."""
+    from scipy import stats
+
+    out = {}
+    for name in adapted[0]["objectives"]:
+        a, b = (np.nanmean([m["costs"][name] for m in ms], axis=0) for ms in (adapted, unadapted))
+        ok = ~(np.isnan(a) | np.isnan(b))
+        out[name] = float(stats.spearmanr(a[ok], b[ok]).statistic)
+    return out
 
 
 def map_optima(maps: list[dict]) -> dict:
@@ -201,6 +225,9 @@ def table(result: dict) -> str:
                     f"{o['optimum'][1]:.2f}) | {_pct(o['improvement_percent'])} | "
                     f"{'-' if std is None else f'{std:.3g}'} | {o['spread_over_designs']:.3g} |"
                 )
+    for key, rho in result.get("adaptation", {}).items():
+        said = ", ".join(f"{n} {r:.2f}" for n, r in rho.items())
+        lines.append(f"\n{key}: rank correlation of the maps with and without adaptation: {said}")
     lines += [
         "",
         "| experiment | optimum | improvement (its seed) | verdict on fresh seeds | verified "

@@ -228,11 +228,13 @@ def fit_inputs(payload: dict, names: list[str], scan: int) -> dict:
 # A resumed run may be given a larger budget or another checkpoint interval; everything
 # else must be the experiment it was started with.
 BUDGET_KEYS = ("iterations", "checkpoint_every")
+START_KEYS = ("init_policy",)  # where a run started: a resume goes on from its checkpoint
 
 
 def _identity(experiment: dict) -> dict:
     data = {k: v for k, v in experiment.items() if k != "output"}
-    data["training"] = {k: v for k, v in data["training"].items() if k not in BUDGET_KEYS}
+    skip = BUDGET_KEYS + START_KEYS
+    data["training"] = {k: v for k, v in data["training"].items() if k not in skip}
     return data
 
 

@@ -38,6 +38,10 @@ def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy,
     assert r.returncode == 0, r.stderr
     assert r.stdout.count(": done") == 3 and "run 2d_C_tau_flat: running" in r.stdout
     assert (out / "runs" / "2d_C_tau_flat" / "summary.json").exists()
+    r = run_cli(*args, "--unadapted", "--no-runs")  # the maps again without adaptation
+    assert r.returncode == 0, r.stderr
+    rho = json.loads((out / "reproduce.json").read_text())["adaptation"]["custom_quadruped-flat"]
+    assert set(rho) == {"C_v", "C_tau", "C_p"} and all(-1 <= v <= 1 for v in rho.values())
     r = run_cli("reproduce", papers, "--out", out, "--budget", "lots")
     assert r.returncode == 2 and "GENERATIONSxPOPULATION" in r.stderr
 
