@@ -226,7 +226,9 @@ def report(
 @app.command()
 def verify(
     run_dir: Path = typer.Argument(..., help="The folder of a finished optimisation."),
-    iterations: int = typer.Option(100, help="PPO updates of each fine-tune (512 x 50 each)."),
+    iterations: int = typer.Option(
+        100, help="PPO updates of each fine-tune (training.num_envs x steps_per_env each)."
+    ),
     seeds: int = typer.Option(None, help="Fresh seeds (default: evaluation.verify_seeds)."),
 ):
     """Fine-tune a policy at the best and at the nominal design and score both: does the

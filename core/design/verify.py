@@ -29,7 +29,7 @@ from legforge.learn.policy import load_policy, resolve
 from legforge.learn.training import open_run, train
 from legforge.runs.folder import RunFolder
 
-ITERATIONS = 100  # PPO updates per fine-tune (2.56M samples at 512 x 50; BENCHMARKS.md)
+ITERATIONS = 100  # PPO updates per fine-tune: 5M samples at the default 1000 x 50 (REPRODUCTION.md)
 
 
 def verify(
