@@ -104,3 +104,15 @@ def test_a_training_refused_while_it_is_built_leaves_no_run_folder(tmp_path):
     r = run_cli("train", path, "--init-policy", "custom_quadruped-2d-naive", "--out", out)
     assert r.returncode == 2 and "its networks do not fit this experiment" in r.stderr
     assert "run folder" not in r.stdout and not out.exists()
+
+
+def test_a_resume_compares_the_experiment_not_where_it_started():
+    """init_policy says where a run started; a resume goes on from its checkpoint, so a
+    stage file that names its start (a run folder) resumes a run started with --init-policy."""
+    from legforge.learn.training import _identity
+
+    def exp(init, lr=0.001):
+        return {"training": {"init_policy": init, "iterations": 5, "learning_rate": lr}}
+
+    assert _identity(exp("~/runs/stage1")) == _identity(exp("/root/runs/stage1"))
+    assert _identity(exp("a")) != _identity(exp("a", lr=0.002))
