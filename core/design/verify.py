@@ -144,6 +144,5 @@ def _scorer(exp: Experiment, weights: dict):
     """The run's scoring of one design under ``weights``, as trained (no adaptation)."""
     data = override(exp, {"adaptation": {"updates": 0}}, "verify").model_dump(mode="json")
     objectives = [o.model_dump(mode="json") for o in exp.objectives]
-    trained = {d.name: (d.low, d.high) for d in exp.robot.design}
-    trained.update(load_policy(exp.policy).trained_over)
+    trained = load_policy(exp.policy).trained_over  # what the networks' design inputs saw
     return EvaluatorSetup(data, weights, objectives, trained)().evaluator

@@ -19,8 +19,6 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from legforge.api.errors import UserError
 from legforge.learn.checkpoints import SHIPPED_DIR, load_checkpoint
 
-ROLES = ("meta", "naive", "specialised")
-
 
 class Card(BaseModel):
     model_config = ConfigDict(extra="forbid")
@@ -107,14 +105,14 @@ def fit_problems(card: dict, exp) -> list[str]:
     if names != exp.design_names:
         problems.append(f"it was trained over ({', '.join(names)})")
     else:
+        from legforge.learn.policy import outside
+
         trained = {d["name"]: (d["low"], d["high"]) for d in card["design_space"]}
-        for entry in exp.robot.design:
-            low, high = trained[entry.name]
-            if entry.low < low - 1e-9 or entry.high > high + 1e-9:
-                problems.append(
-                    f"{entry.name} [{entry.low:g}, {entry.high:g}] reaches outside "
-                    f"its range [{low:g}, {high:g}]"
-                )
+        for entry, (low, high) in outside(trained, exp):
+            problems.append(
+                f"{entry.name} [{entry.low:g}, {entry.high:g}] reaches outside "
+                f"its range [{low:g}, {high:g}]"
+            )
     walked = {t.split(":")[0] for t in card["terrains"]}
     if exp.terrain.type not in walked:
         problems.append(f"it was trained on {', '.join(sorted(walked))}, not {exp.terrain.type}")
@@ -124,8 +122,8 @@ def fit_problems(card: dict, exp) -> list[str]:
 def auto_policy(exp, source: str = "the experiment") -> str:
     """The shipped meta-policy whose robot, design space, ranges and terrains cover
     ``exp``; otherwise an error naming each candidate and why it does not fit."""
-    cards = [describe(n) for n in shipped_names() if (SHIPPED_DIR / f"{n}.yaml").exists()]
-    metas = [c for c in cards if c["role"] == "meta"]
+    carded = [n for n in shipped_names() if (SHIPPED_DIR / f"{n}.yaml").exists()]
+    metas = [describe(n) for n in carded if load_card(n).role == "meta"]
     why = {c["name"]: fit_problems(c, exp) for c in metas}
     fits = [n for n, problems in why.items() if not problems]
     if fits:

@@ -80,15 +80,26 @@ def check_fits(policy: Policy, exp: Experiment) -> None:
             f"({', '.join(trained)}); this experiment is {exp.robot.type} over "
             f"({', '.join(exp.design_names)})."
         )
-    for entry in exp.robot.design:
-        low, high = policy.trained_over[entry.name]
-        if entry.low < low - 1e-9 or entry.high > high + 1e-9:
-            raise UserError(
-                f"robot.design {entry.name}: the bounds [{entry.low:g}, {entry.high:g}] reach "
-                f"outside [{low:g}, {high:g}], the range policy {policy.path} was trained over; "
-                "the policy has never seen those designs. Keep the bounds within it, or train "
-                "a policy over the wider range."
-            )
+    broken = outside(policy.trained_over, exp)
+    if broken:
+        (entry, (low, high)), *_ = broken
+        raise UserError(
+            f"robot.design {entry.name}: the bounds [{entry.low:g}, {entry.high:g}] reach "
+            f"outside [{low:g}, {high:g}], the range policy {policy.path} was trained over; "
+            "the policy has never seen those designs. Keep the bounds within it, or train "
+            "a policy over the wider range."
+        )
+
+
+def outside(trained_over: dict[str, tuple[float, float]], exp: Experiment) -> list:
+    """The experiment's design entries whose bounds leave their trained range ``(low,
+    high)``, each with that range."""
+    return [
+        (entry, trained_over[entry.name])
+        for entry in exp.robot.design
+        if entry.low < trained_over[entry.name][0] - 1e-9
+        or entry.high > trained_over[entry.name][1] + 1e-9
+    ]
 
 
 # what a policy fixes, by section (None: every key); its robot's design space is the user's
