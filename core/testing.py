@@ -404,10 +404,52 @@ def _check_backend(cls, config, robot):
     backend.set_state(state)
     if not np.array_equal(backend.get_state(), state) or backend.diverged().any():
         problems.append("set_state(get_state()) does not restore the simulations")
+    problems += _check_control(backend, bot, models, reference)
     backend.reset(np.array([1]))
     if not np.array_equal(backend.qpos[1], models[1].qpos0):
         problems.append("reset(ids) does not put a simulation at its model's defaults")
     return problems
+
+
+def _check_control(backend, bot, models, reference) -> list[str]:
+    """One control step of ``backend.control`` against the drive law over ``mj_step``,
+    to the bit: the state after it and the step's mean torques."""
+    import mujoco
+
+    from legforge.api import Drive
+
+    first = mujoco.mj_name2id(models[0], mujoco.mjtObj.mjOBJ_JOINT, bot.joint_names[0])
+    q0, d0, joints = models[0].jnt_qposadr[first], models[0].jnt_dofadr[first], models[0].nu
+    kp, kd = bot.pd_gains(models[0])
+    limits = np.stack([bot.motor_limits(m) for m in models])
+    drive = Drive(kp, kd, limits, slice(q0, q0 + joints), slice(d0, d0 + joints))
+    q_des = np.tile(bot.default_joint_pos(), (2, 1)) + 0.3
+    backend.set_state(_states(models, reference))
+    step = backend.control(q_des, drive, 4)
+    tau_sum = np.zeros_like(q_des)
+    for _ in range(4):
+        q = np.stack([d.qpos[drive.q] for d in reference])
+        qd = np.stack([d.qvel[drive.qd] for d in reference])
+        tau = drive.torque(q_des, q, qd)
+        tau_sum += tau
+        for m, d, row in zip(models, reference, tau, strict=True):
+            d.ctrl[:] = row
+            mujoco.mj_step(m, d)
+    want = np.stack([d.qpos for d in reference])
+    if not (np.array_equal(backend.qpos, want) and np.array_equal(step.tau, tau_sum / 4)):
+        return ["control() does not step as the Drive law over mujoco.mj_step does"]
+    return []
+
+
+def _states(models, datas) -> np.ndarray:
+    """Each simulation's ``mjSTATE_INTEGRATION`` row."""
+    import mujoco
+
+    kind = mujoco.mjtState.mjSTATE_INTEGRATION
+    rows = [np.empty(mujoco.mj_stateSize(m, kind)) for m in models]
+    for m, d, row in zip(models, datas, rows, strict=True):
+        mujoco.mj_getState(m, d, row, kind)
+    return np.stack(rows)
 
 
 CHECKS = {

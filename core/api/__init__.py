@@ -16,6 +16,7 @@ from legforge.api.contracts import (
     TerrainConfig,
     TrainingAlgorithm,
 )
+from legforge.api.drive import ControlStep, Drive, envelope_torque
 from legforge.api.errors import ExperimentError, PluginError, UserError
 from legforge.api.learning import (
     PARAMETER_SETS,
@@ -48,6 +49,8 @@ __all__ = [
     "BuiltDesign",
     "DRIVE_USERDATA",
     "Constraint",
+    "ControlStep",
+    "Drive",
     "ConstraintConfig",
     "DesignDefault",
     "DesignParameter",
@@ -76,6 +79,7 @@ __all__ = [
     "TrainingContext",
     "TrainingEnv",
     "UserError",
+    "envelope_torque",
     "leg_frames",
     "set_drive",
 ]

@@ -16,6 +16,7 @@ from typing import Any, ClassVar, Literal
 import numpy as np
 from pydantic import Field
 
+from legforge.api.drive import ControlStep, Drive, control_substeps
 from legforge.api.learning import AdaptationContext, Stats, TrainingContext
 from legforge.api.plugin import Plugin, PluginConfig
 
@@ -178,6 +179,11 @@ class Backend(Plugin):
     are MuJoCo's ``mjSTATE_INTEGRATION`` rows, so a checkpoint moves between backends.
     Each backend must step as ``mujoco.mj_step`` does (``legforge.testing.check_plugin``
     compares it, to the bit, with plain MuJoCo).
+
+    The environment moves the robots one control step at a time with ``control(q_des,
+    drive, substeps)``: the joint drives' PD and motor law (``legforge.api.Drive``) at
+    every physics step. The default runs it in Python over ``step``; a GPU backend runs the
+    whole control step in its kernels.
     """
 
     num_envs: int
@@ -225,6 +231,12 @@ class Backend(Plugin):
     @abc.abstractmethod
     def set_state(self, state: np.ndarray) -> None:
         """Put every simulation at its row of ``state`` (as ``get_state`` gave it)."""
+
+    def control(self, q_des: np.ndarray, drive: Drive, substeps: int, log=None) -> ControlStep:
+        """``substeps`` physics steps with the torques of ``drive`` towards joint targets
+        ``q_des (num_envs, joints)`` recomputed before each; the step's means. ``log`` (a
+        list, benchmarks) receives each physics step's torques."""
+        return control_substeps(self, q_des, drive, substeps, log)
 
     def rollout(self, steps: int, control: np.ndarray) -> None:
         """``steps`` steps under ``control (num_envs, steps, nu)`` (benchmarks: the raw

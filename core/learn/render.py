@@ -111,7 +111,6 @@ def _frames(policy, exp, design, label, seconds, command, width, height, fps, se
     from legforge.learn.rollout import Transition, rollout
     from legforge.sim.builders import model_factory
     from legforge.sim.env import BatchEnv
-    from legforge.sim.state import robot_state
 
     factory = model_factory(exp)
     fixed = CommandRanges(
@@ -152,7 +151,7 @@ def _frames(policy, exp, design, label, seconds, command, width, height, fps, se
             data.qpos[:] = env.qpos[0]
             mujoco.mj_forward(model, data)
             renderer.update_scene(data, camera)
-            v = robot_state(env, slice(0, 1))["v_b"][0]
+            v = env.robot_state(slice(0, 1)).v_b[0]
             lines = [
                 f"command {command[0]:.2f} m/s, actual {v[0]:.2f} m/s",
                 f"t = {(t.step + 1) * env.dt:.1f} s",

@@ -23,14 +23,15 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
+from legforge.api import Drive
 from legforge.config.environment import EnvironmentConfig
 from legforge.sim import gait, motors, observations, rewards, terminations
 from legforge.sim.backend import make_backend
 from legforge.sim.commands import Commands
 from legforge.sim.curriculum import TerrainRows
-from legforge.sim.factory import ModelFactory, contact_sensor
+from legforge.sim.factory import ModelFactory
 from legforge.sim.signals import objective_signals
-from legforge.sim.state import robot_state
+from legforge.sim.state import Addresses, RobotState
 
 COMMAND_STATE = ("cmd", "resample_at", "drawn_at")
 
@@ -77,7 +78,7 @@ class BatchEnv:
         self.backend = make_backend(backend, base, num_envs, nthread)
         self.qpos, self.qvel, self.ctrl = self.backend.qpos, self.backend.qvel, self.backend.ctrl
         self.xpos, self.sensordata = self.backend.xpos, self.backend.sensordata
-        self._ids(base)
+        self.at = Addresses.of(base, self.robot)
         self.default_q = np.tile(self.robot.default_joint_pos(), (num_envs, 1))
         self.phase_offsets = gait.phase_offsets(legs)
         n, joints = num_envs, 3 * len(legs)
@@ -122,24 +123,6 @@ class BatchEnv:
         return np.array([self.streams[i].random(k) for i in ids]).reshape(len(ids), k)
 
     # --- designs ---------------------------------------------------------------------
-
-    def _ids(self, model):
-        """Addresses of what the robot contract names, in the compiled model."""
-
-        def sensor(body):
-            i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, contact_sensor(body))
-            return model.sensor_adr[i]
-
-        legs = self.robot.legs
-        self.foot_body = [
-            mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, leg.foot_body) for leg in legs
-        ]
-        self.foot_sensor = [sensor(leg.foot_body) for leg in legs]
-        self.base_sensor = sensor(self.robot.base_body)
-        self.other_sensor = [sensor(b) for b in self.robot.contact_bodies()] + [self.base_sensor]
-        first = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, self.robot.joint_names[0])
-        q0, d0, joints = model.jnt_qposadr[first], model.jnt_dofadr[first], 3 * len(legs)
-        self.q_slice, self.qd_slice = slice(q0, q0 + joints), slice(d0, d0 + joints)
 
     def set_designs(self, designs: np.ndarray) -> None:
         """Give environment i the design ``designs[i]`` (``(num_envs, D)``) and reset all."""
@@ -200,6 +183,11 @@ class BatchEnv:
         legs_m = self.geometry.thigh + self.geometry.shank
         self.clearance = self.environment.swing_clearance_share * legs_m
 
+    @property
+    def drive(self) -> Drive:
+        """The joint drives of every environment's design (gains, limits, joints)."""
+        return Drive(self.kp, self.kd, self.limits, self.at.q, self.at.qd)
+
     # --- resets ----------------------------------------------------------------------
 
     def reset_idx(self, ids: np.ndarray, episode_end: bool = True, fell=None) -> None:
@@ -226,7 +214,7 @@ class BatchEnv:
         qpos[:, :2] = xy
         qpos[:, 2] = ground_z + self.standing_height[ids] + 0.02
         qpos[:, 3], qpos[:, 6] = np.cos(yaw / 2), np.sin(yaw / 2)
-        qpos[:, self.q_slice] = self.default_q[ids]
+        qpos[:, self.at.q] = self.default_q[ids]
         self.qpos[ids] = qpos
         self.qvel[ids] = 0.0
         self.ctrl[ids] = 0.0
@@ -261,7 +249,15 @@ class BatchEnv:
             speed = gait.commanded_foot_velocity(self.commands.cmd, lever)
             target[..., :2] += gait.stride_offset(self.phase, self.frequency, speed)
         if self.environment.follow_ground and self.ground is not None:
-            target += gait.follow_ground(self)
+            target += gait.follow_ground(
+                self.ground,
+                self.xpos[:, self.at.feet],
+                self.qpos[:, 3:7],
+                self.swing,
+                self.phase,
+                self.geometry.thigh + self.geometry.shank,
+                self.environment,
+            )
         target += self.environment.residual_scale_m * a[:, legs:].reshape(n, legs, 3)
         self.foot_target = target.reshape(n, -1)
         return self.geometry.inverse(target).reshape(n, -1)
@@ -270,22 +266,14 @@ class BatchEnv:
         a = np.asarray(actions.detach().cpu().numpy(), dtype=float).clip(-10.0, 10.0)
         prev_q_des = self.q_des
         self.q_des = self._joint_targets(a)
-        tau, qd, power, failed = motors.pd_substeps(
-            self.backend,
-            self.q_des,
-            self.kp,
-            self.kd,
-            self.limits,
-            self.substeps,
-            self.q_slice,
-            self.qd_slice,
-            self.control_log,
+        tau, qd, power, failed = self.backend.control(
+            self.q_des, self.drive, self.substeps, self.control_log
         )
         self.tau = tau
         self.episode_length_buf += 1
         diverged = failed | self.backend.diverged()
 
-        state = robot_state(self)
+        state = self.robot_state()
         cmd = self.commands.cmd
         terms = rewards.reward_terms(
             cmd,
@@ -324,7 +312,7 @@ class BatchEnv:
         return {
             "time_outs": torch.from_numpy(time_out.astype(np.float32)),
             "log": {
-                "/vel_error_mps": float(state["vel_error"].mean()),
+                "/vel_error_mps": float(state.vel_error.mean()),
                 "/falls": float(fell.sum()),
                 "/diverged": float(diverged.sum()),
                 "/terrain_level": float(self.level.mean()),
@@ -345,14 +333,12 @@ class BatchEnv:
         if len(due):
             self.commands.draw(due, self._draw(due, 4), steps)
 
-    def _restart(self, state: dict, done: np.ndarray, fell: np.ndarray) -> TensorDict:
+    def _restart(self, state: RobotState, done: np.ndarray, fell: np.ndarray) -> TensorDict:
         """Reset the environments whose episode ended; the observation after it."""
         reset_ids = np.flatnonzero(done)
         self.reset_idx(reset_ids, fell=fell[reset_ids])
         if len(reset_ids):  # only the reset environments' state changed
-            fresh = robot_state(self, reset_ids)
-            for key, value in fresh.items():
-                state[key][reset_ids] = value
+            state.assign(reset_ids, self.robot_state(reset_ids))
         return self.get_observations(state)
 
     # --- checkpoints: everything a resumed training needs to go on bit for bit ----------
@@ -404,7 +390,25 @@ class BatchEnv:
         for stream, saved in zip(self.streams, state["streams"], strict=True):
             stream.bit_generator.state = saved
 
-    def get_observations(self, state: dict | None = None) -> TensorDict:
-        s = robot_state(self) if state is None else state
-        policy = torch.from_numpy(observations.observe(self, s))
-        return TensorDict({"policy": policy}, batch_size=[self.num_envs], device=self.device)
+    def robot_state(self, rows=slice(None)) -> RobotState:
+        """The robot state of environments ``rows`` (all by default), as the physics is now."""
+        return RobotState.read(self.backend, self.at, self.ground, self.commands.cmd, rows)
+
+    def get_observations(self, state: RobotState | None = None) -> TensorDict:
+        s = self.robot_state() if state is None else state
+        scans = [observations.height_scan(self.ground, s.feet, self.foot_radius)]
+        if self.environment.terrain_scan:
+            scans.append(observations.terrain_scan(self.ground, s, self.standing_height))
+        obs = observations.observe(
+            s,
+            self.commands.cmd,
+            phase=self.phase,
+            frequency=self.frequency,
+            actions=self.actions,
+            stance_q=self.default_q,
+            scans=scans,
+            design_unit=self.design_unit,
+        )
+        return TensorDict(
+            {"policy": torch.from_numpy(obs)}, batch_size=[self.num_envs], device=self.device
+        )

@@ -211,18 +211,19 @@ def _offset_over_rings(ring, swing, quat, legs_m) -> np.ndarray:
     return offset[..., None] * up_b[:, None, :]
 
 
-def follow_ground(env) -> np.ndarray:
-    """The foot target offset ``(n, legs, 3)`` of ``environment.follow_ground`` for
-    ``env``'s robots: ``ground_offset`` plus, with ``relief_lift``, a higher swing, the
-    generator's lift path (``foot_path``) again with the height ``relief_lift`` x the
-    relief under the robot (the highest less the lowest ground on its four feet's rings),
-    at most ``relief_lift_max_share`` of the leg, along the base's up."""
-    feet, legs_m = env.xpos[:, env.foot_body], env.geometry.thigh + env.geometry.shank
-    ring = foot_rings(env.ground, feet)
-    offset = _offset_over_rings(ring, env.swing, env.qpos[:, 3:7], legs_m)
-    config = env.environment
-    if config.relief_lift:
+def follow_ground(ground, feet, quat, swing, phase, legs_m, environment) -> np.ndarray:
+    """The foot target offset ``(n, legs, 3)`` of ``environment.follow_ground``:
+    ``ground_offset`` plus, with ``relief_lift``, a higher swing, the generator's lift
+    path (``foot_path``) again with the height ``relief_lift`` x the relief under the
+    robot (the highest less the lowest ground on its four feet's rings), at most
+    ``relief_lift_max_share`` of the leg, along the base's up. ``feet (n, legs, 3)``,
+    ``quat (n, 4)``: the robots as they stand; ``swing``, ``phase``: the generators'."""
+    ring = foot_rings(ground, feet)
+    offset = _offset_over_rings(ring, swing, quat, legs_m)
+    if environment.relief_lift:
         relief = (ring.max(axis=(1, 2)) - ring.min(axis=(1, 2)))[:, None]
-        extra = np.minimum(config.relief_lift * relief, config.relief_lift_max_share * legs_m)
-        offset[..., 2] += foot_path(env.phase, extra)[0]
+        extra = np.minimum(
+            environment.relief_lift * relief, environment.relief_lift_max_share * legs_m
+        )
+        offset[..., 2] += foot_path(phase, extra)[0]
     return offset

@@ -13,19 +13,17 @@ from __future__ import annotations
 import numpy as np
 
 from legforge.sim import gait
-from legforge.sim.state import turn_by_yaw
+from legforge.sim.state import RobotState, turn_by_yaw
 
 SCAN_XY = gait.FOOT_RING_XY  # height scan around each foot: its ring of 9 points
 
 
-def height_scan(env, feet: np.ndarray) -> np.ndarray:
+def height_scan(ground, feet: np.ndarray, foot_radius_m: float) -> np.ndarray:
     """Foot sole heights above the ground at the scan points, ``(n, legs * 9)``, clipped to 1 m."""
     n = len(feet)
     scan_xy = feet[:, :, None, :2] + SCAN_XY  # (n, legs, 9, 2)
-    ground = (
-        env.ground.height_at(scan_xy) if env.ground is not None else np.zeros(scan_xy.shape[:-1])
-    )
-    scan = (feet[:, :, None, 2] - ground - env.foot_radius).reshape(n, -1)
+    under = ground.height_at(scan_xy) if ground is not None else np.zeros(scan_xy.shape[:-1])
+    scan = (feet[:, :, None, 2] - under - foot_radius_m).reshape(n, -1)
     return np.clip(scan, -1.0, 1.0)
 
 
@@ -36,38 +34,38 @@ GRID_XY = np.stack([_GX.ravel(), _GY.ravel()], 1)
 TERRAIN_SCAN_SIZE = len(GRID_XY)
 
 
-def terrain_scan(env) -> np.ndarray:
+def terrain_scan(ground, state: RobotState, standing_height_m: np.ndarray) -> np.ndarray:
     """The base's height above the ground under each grid point less its standing height,
     ``(n, 35)``, clipped to 1 m: 0 everywhere on flat ground at the standing height."""
-    qpos = env.qpos
-    w, x, y, z = qpos[:, 3:7].T
+    w, x, y, z = state.quat.T
     yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    points = qpos[:, None, :2] + turn_by_yaw(GRID_XY, yaw)
-    ground = env.ground.height_at(points) if env.ground is not None else 0.0
-    return np.clip(qpos[:, 2:3] - ground - env.standing_height[:, None], -1.0, 1.0)
+    points = state.base_pos[:, None, :2] + turn_by_yaw(GRID_XY, yaw)
+    under = ground.height_at(points) if ground is not None else 0.0
+    return np.clip(state.base_pos[:, 2:3] - under - standing_height_m[:, None], -1.0, 1.0)
 
 
-def observe(env, state: dict) -> np.ndarray:
-    """The observation ``(num_envs, dims)``, float32."""
-    n = env.num_envs
-    scan = [terrain_scan(env)] if env.environment.terrain_scan else []
+def observe(state: RobotState, cmd, *, phase, frequency, actions, stance_q, scans, design_unit):
+    """The observation ``(n, dims)``, float32: ``state`` and the command ``cmd``, the
+    generators' ``phase`` and ``frequency`` ``(n, legs)``, the last two ``actions``, the
+    joints relative to ``stance_q``, the ``scans`` (``height_scan``, then
+    ``terrain_scan`` where observed) and the design scaled to [-1, 1]."""
+    n = len(cmd)
     return np.concatenate(
         [
-            env.commands.cmd,
-            state["v_b"],
-            state["w_b"],
-            state["gravity_b"],
-            env.qpos[:, env.q_slice] - env.default_q,
-            0.05 * env.qvel[:, env.qd_slice],
-            np.sin(env.phase),
-            np.cos(env.phase),
-            env.frequency - gait.BASE_FREQUENCY_HZ,
-            env.actions.reshape(n, -1),
-            state["foot_contact"],
-            state["other_contact"],
-            height_scan(env, state["feet"]),
-            *scan,
-            env.design_unit,
+            cmd,
+            state.v_b,
+            state.w_b,
+            state.gravity_b,
+            state.q - stance_q,
+            0.05 * state.qd,
+            np.sin(phase),
+            np.cos(phase),
+            frequency - gait.BASE_FREQUENCY_HZ,
+            actions.reshape(n, -1),
+            state.foot_contact,
+            state.other_contact,
+            *scans,
+            design_unit,
         ],
         axis=1,
     ).astype(np.float32)

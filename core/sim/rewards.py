@@ -73,12 +73,12 @@ def reward_terms(
     """Every term of one control step; ``targets (n, 2, joints)``: foot targets at t-1, t-2;
     ``environment``: the kernels' sharpness (``EnvironmentConfig``)."""
     return {
-        "r_v": linear_tracking(cmd[:, :2], state["v_b"][:, :2], environment.linear_tracking_k),
-        "r_w": yaw_tracking(cmd[:, 2], state["w_b"][:, 2], environment.yaw_tracking_k),
-        "r_vstab": vertical_stability(state["v_b"][:, 2]),
-        "r_wstab": roll_pitch_stability(state["w_b"][:, :2]),
-        "r_fm": foot_clearance(swing, state["foot_contact"]),
-        "r_bc": body_contacts(state["other_contact"]),
+        "r_v": linear_tracking(cmd[:, :2], state.v_b[:, :2], environment.linear_tracking_k),
+        "r_w": yaw_tracking(cmd[:, 2], state.w_b[:, 2], environment.yaw_tracking_k),
+        "r_vstab": vertical_stability(state.v_b[:, 2]),
+        "r_wstab": roll_pitch_stability(state.w_b[:, :2]),
+        "r_fm": foot_clearance(swing, state.foot_contact),
+        "r_bc": body_contacts(state.other_contact),
         "r_ts": target_smoothness(foot_target, targets[:, 0], targets[:, 1]),
         "r_ms": command_smoothness(q_des, prev_q_des),
         "r_tau": torque_magnitude(tau),

@@ -12,9 +12,9 @@ import numpy as np
 
 def fell(state: dict, standing_height_m: np.ndarray, diverged: np.ndarray) -> np.ndarray:
     return (
-        state["base_contact"]
-        | (state["gravity_b"][:, 2] > -0.5)
-        | (state["height"] < 0.4 * standing_height_m)
+        state.base_contact
+        | (state.gravity_b[:, 2] > -0.5)
+        | (state.height < 0.4 * standing_height_m)
     ) & ~diverged
 
 

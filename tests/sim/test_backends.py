@@ -9,6 +9,7 @@ import pytest
 import torch
 import yaml
 
+from legforge.api import Drive
 from legforge.api.errors import ExperimentError
 from legforge.api.registry import get_registry
 from legforge.config.loader import validate_experiment
@@ -40,6 +41,27 @@ def test_a_backend_that_does_not_step_as_mujoco_is_refused():
     with pytest.raises(AssertionError) as info:
         check_plugin(Twice)
     assert "differs from mujoco.mj_step" in str(info.value)
+
+
+def test_a_backend_whose_drive_law_differs_is_refused():
+    """A backend that runs its own control step (as a GPU kernel would) must follow the
+    Drive law: one that ignores the speed envelope is caught."""
+    serial = get_registry().get("backends", "mujoco_serial").cls
+
+    class Unlimited(serial):
+        """PD without the motor envelope."""
+
+        name = "unlimited"
+
+        def control(self, q_des, drive, substeps, log=None):
+            loose = Drive(
+                drive.kp, drive.kd, drive.limits * [[1e3], [1e3], [1e3]], drive.q, drive.qd
+            )
+            return super().control(q_des, loose, substeps, log)
+
+    with pytest.raises(AssertionError) as info:
+        check_plugin(Unlimited)
+    assert "Drive law" in str(info.value)
 
 
 def test_the_environment_gives_the_same_episodes_on_either_backend():

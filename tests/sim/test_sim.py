@@ -185,7 +185,7 @@ def test_follow_ground_moves_each_foot_by_its_ground_over_the_feet_mean():
     )
     zero = np.zeros((2, plain.num_actions))
     plain._joint_targets(zero)
-    feet, legs_m = follow.xpos[:, follow.foot_body], follow.geometry.thigh + follow.geometry.shank
+    feet, legs_m = follow.xpos[:, follow.at.feet], follow.geometry.thigh + follow.geometry.shank
     follow._joint_targets(zero)
     want = gait.ground_offset(follow.ground, feet, follow.swing, follow.qpos[:, 3:7], legs_m)
     assert np.abs(want).max() > 1e-3  # the robots stand on uneven ground
@@ -231,7 +231,7 @@ def test_relief_lift_raises_the_swing_by_the_relief_under_the_robot_capped():
         lifted = env("steps", relief_lift=0.75, relief_lift_max_share=share)
         for e in (plain, lifted):
             e.phase[:] = np.linspace(0.3, 2.8, 4)[:, None] + [0.0, 3.2, 3.2, 0.0]
-        feet = lifted.xpos[:, lifted.foot_body]
+        feet = lifted.xpos[:, lifted.at.feet]
         plain._joint_targets(zero)
         lifted._joint_targets(zero)
         ring = lifted.ground.height_at(feet[:, :, None, :2] + gait.FOOT_RING_XY)
@@ -271,8 +271,8 @@ def test_the_terrain_scan_turns_with_the_heading_and_reads_the_ground():
     yaw = np.pi / 2
     qpos = np.array([[0.0, 0.0, 1.0, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]])
     ground = SimpleNamespace(height_at=lambda xy: 0.5 * xy[..., 0])
-    fake = SimpleNamespace(qpos=qpos, ground=ground, standing_height=np.array([0.5]))
-    got = observations.terrain_scan(fake).reshape(7, 5)  # x from -0.6, y from -0.4
+    state = SimpleNamespace(base_pos=qpos[:, :3], quat=qpos[:, 3:7])
+    got = observations.terrain_scan(ground, state, np.array([0.5])).reshape(7, 5)  # x from -0.6, y from -0.4
     np.testing.assert_allclose(got[6, 2], 0.5, atol=1e-12)  # ahead: ground 0
     np.testing.assert_allclose(got[3, 4], 0.5 + 0.2, atol=1e-12)  # left: ground -0.2
     np.testing.assert_allclose(got[3, 0], 0.5 - 0.2, atol=1e-12)  # right: ground +0.2
@@ -476,7 +476,7 @@ def test_no_foot_spawns_inside_the_ground():
         factory(terrain="steps", difficulty=1.0), 64, commands=CommandRanges(), seed=3, nthread=2
     )
     env.reset()
-    feet = env.xpos[:, env.foot_body]
+    feet = env.xpos[:, env.at.feet]
     ground = env.ground.height_at(feet[..., :2])
     assert (feet[..., 2] - env.foot_radius - ground).min() > 0.0
     assert (feet[..., 2] - env.foot_radius - ground).max() > 0.1  # some hang over a low step
