@@ -101,16 +101,22 @@ def train(
     out: str | Path | None = None,
     mode: str | None = None,
     iterations: int | None = None,
+    init_policy: str | None = None,
+    design: dict[str, float] | None = None,
     resume: str | Path | None = None,
     progress=None,
 ) -> dict:
-    """Train a policy; the last checkpoint's path and the rows of ``train.jsonl``."""
+    """Train a policy; the last checkpoint's path and the rows of ``train.jsonl``.
+    ``mode``: another training algorithm; ``init_policy``: the policy to start from;
+    ``design``: the nominal design ``{name: value}`` (a specialised policy's)."""
     import json
 
     from legforge.learn.training import open_run
     from legforge.learn.training import train as run
 
-    exp = apply_training_options(_experiment(exp), mode=mode, iterations=iterations)
+    exp = apply_training_options(
+        _experiment(exp), mode=mode, iterations=iterations, init_policy=init_policy, design=design
+    )
     out = Path(out).expanduser() if out else None
     run_dir, payload = open_run(exp, Path("python"), out, Path(resume) if resume else None)
     last = run(exp, run_dir, resume=payload, progress=progress)
@@ -124,7 +130,7 @@ def _design(policy, design: dict[str, float] | None) -> np.ndarray:
 
     exp = policy.experiment
     dims = design_dims(exp)
-    return design_with(dims, checked_design(design or {}, dims, exp.robot.type, "design"))
+    return design_with(dims, checked_design(design or {}, dims, exp.robot.type, "design_values"))
 
 
 def evaluate(
@@ -142,7 +148,7 @@ def evaluate(
     from legforge.learn.evaluation import evaluate_command
 
     return evaluate_command(
-        policy, None, design or {}, terrain, adapt, episodes, seconds, seed, where="design"
+        policy, None, design or {}, terrain, adapt, episodes, seconds, seed, where="design_values"
     )
 
 

@@ -6,6 +6,7 @@ import numpy as np
 import onnxruntime
 import pytest
 import torch
+import yaml
 
 import legforge
 from legforge.api.errors import UserError
@@ -14,7 +15,7 @@ from legforge.learn.ppo import Learner
 from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
-from .conftest import TRAIN
+from .conftest import TRAIN, run_cli
 
 
 def test_a_tiny_optimisation_through_the_python_api(meta_policy, tmp_path):
@@ -44,7 +45,7 @@ def test_compare_through_the_python_api_keeps_its_seeds(meta_policy, tmp_path):
     more = legforge.compare(exp, out=tmp_path / "cmp", resume=True)
     assert more["seeds"] == [2, 3] and more["run_dir"] == str(tmp_path / "cmp")
     assert more["grid"][0]["meta"]["per_seed"][0] == first["grid"][0]["meta"]["per_seed"][0]
-    with pytest.raises(UserError, match="--resume"):
+    with pytest.raises(UserError, match=f"resume={tmp_path / 'cmp'}"):
         legforge.compare(exp, out=tmp_path / "cmp")
 
 
@@ -75,3 +76,18 @@ def test_export_round_trip_onnxruntime_matches_the_torch_actor(meta_policy, tmp_
     for i in range(4):
         (actions,) = session.run(["actions"], {"obs": obs[i : i + 1]})
         np.testing.assert_allclose(actions[0], expected[i], atol=1e-5)
+
+
+def test_an_error_names_the_option_as_the_caller_wrote_it(tmp_path):
+    """The core names options by their Python keyword; the command line spells its flags."""
+    with pytest.raises(UserError, match="design=nope: robot custom_quadruped has no design"):
+        legforge.train(TRAIN, out=tmp_path / "t", design={"nope": 1.0})
+    with pytest.raises(UserError, match="iterations=0: .*greater than or equal to 1"):
+        legforge.train(TRAIN, out=tmp_path / "t", iterations=0)
+    path = tmp_path / "exp.yaml"
+    path.write_text(yaml.safe_dump(TRAIN))
+    r = run_cli("train", path, "--set", "nope=1", "--out", tmp_path / "t")
+    assert r.returncode == 2 and "--set nope: robot custom_quadruped has no design" in r.stderr
+    r = run_cli("train", path, "--iterations", "0", "--out", tmp_path / "t")
+    assert r.returncode == 2 and "--iterations 0:" in r.stderr
+    assert not (tmp_path / "t").exists()  # refused before any run folder

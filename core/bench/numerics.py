@@ -2,8 +2,9 @@
 other paths change in the costs.
 
 Kernels are chosen once per process (legforge.numerics), so each path is measured in its
-own ``legforge bench optimize --json`` process, the paths interleaved repeat by repeat so
-that machine noise falls on all of them alike; the figure is each path's median.
+own process (``python -m legforge.bench.numerics``: one ``bench_optimize``), the paths
+interleaved repeat by repeat so that machine noise falls on all of them alike; the figure
+is each path's median.
 """
 
 from __future__ import annotations
@@ -31,16 +32,28 @@ PATHS = {
 def _one(
     file: Path, policy: str | None, population: int, kernels: str, precision: str, extra: dict
 ) -> dict:
-    cmd = [sys.executable, "-m", "legforge.cli", "bench", "optimize", str(file), "--json"]
-    cmd += ["--population", str(population), "--precisions", precision]
-    cmd += ["--policy", policy] if policy else []
+    job = {"file": str(file), "policy": policy, "population": population, "precision": precision}
+    cmd = [sys.executable, "-m", "legforge.bench.numerics", json.dumps(job)]
     env = {k: v for k, v in os.environ.items() if k not in pin()["set_here"]}  # not ours
     env[KERNELS_VARIABLE] = kernels
     env.update(extra)
     done = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if done.returncode != 0:
-        raise UserError(f"bench numerics: {' '.join(cmd[2:])} failed: {done.stderr.strip()}")
+        raise UserError(
+            f"bench numerics: the {kernels} {precision} path on {file} failed: "
+            f"{done.stderr.strip()}"
+        )
     return json.loads(done.stdout)
+
+
+def _measure(job: dict) -> dict:
+    """One path's measurement in this process: one generation of ``bench_optimize``."""
+    from legforge.bench.speed import bench_optimize
+    from legforge.config.loader import load_experiment
+
+    exp = load_experiment(Path(job["file"]))
+    variants = [{"batched": exp.adaptation.batched, "precision": job["precision"]}]
+    return bench_optimize(exp, job["policy"], job["population"], 30, None, variants)
 
 
 def bench_numerics(
@@ -85,3 +98,10 @@ def bench_numerics(
     for row in rows:
         row["speed_vs_first"] = rows[0]["per_candidate_s"] / row["per_candidate_s"]
     return {"file": str(file), "population": population, "repeats": repeats, "paths": rows}
+
+
+if __name__ == "__main__":  # one path, in its own process (``_one``)
+    try:
+        print(json.dumps(_measure(json.loads(sys.argv[1]))))
+    except UserError as exc:
+        sys.exit(str(exc))

@@ -194,7 +194,7 @@ def bench_optimize(
     first variant's.
     """
     size = {"population": population, "generations": generations}
-    exp = override(exp, {"optimizer": size}, f"--population {population}")
+    exp = override(exp, {"optimizer": size}, ("population", population))
     a, e = exp.adaptation, exp.evaluation
     variants = variants or [{"batched": a.batched, "precision": a.precision}]
     designs = None
@@ -202,7 +202,7 @@ def bench_optimize(
     for v in variants:
         changes = {"adaptation": {"batched": v["batched"], "precision": v["precision"]}}
         r, designs = _one_generation(
-            override(exp, changes, "--updates/--precisions"), policy, designs
+            override(exp, changes, ("precisions", v["precision"])), policy, designs
         )
         ran = resolve_precision(v["precision"], resolve_device(exp.training.device))
         as_run = {"precision_run": ran, "batched_run": runs_batched(v["batched"], ran == "bf16")}
@@ -353,7 +353,7 @@ def bench_executors(
 
     registry = get_registry()
     setup, pol, _ = _setup(exp, policy)
-    sized = override(exp, {"optimizer": {"population": population}}, f"--population {population}")
+    sized = override(exp, {"optimizer": {"population": population}}, ("population", population))
     designs = make_optimizer(sized).ask()
     plans = [("local", 1)] + [(kind, n) for kind in kinds for n in workers]
     rows = []

@@ -12,7 +12,19 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, spell_options
+
+# the flag of each option the core names in its errors (its Python keyword), where the
+# flag is not ``--`` and the keyword with dashes
+FLAGS = {"sets": "--set", "design_values": "--set"}
+
+
+def flag(name: str) -> str:
+    """The command-line flag of option ``name``."""
+    return FLAGS.get(name, "--" + name.replace("_", "-"))
+
+
+spell_options(flag, lambda name, value: f"{flag(name)} {value}")
 
 app = typer.Typer(
     help="legforge: optimal design of legged robots with meta reinforcement learning.",

@@ -32,14 +32,18 @@ def train(
 ):
     """Train a policy (PPO from rsl-rl; first-order MAML for fomaml), checkpointing as it goes."""
     from legforge.cli.live import TrainingView
-    from legforge.config.overrides import apply_training_options
+    from legforge.config.overrides import apply_training_options, set_values
     from legforge.learn.training import open_run
     from legforge.learn.training import train as run_training
 
     exp = experiment_file(file)
     try:
         exp = apply_training_options(
-            exp, mode=mode, iterations=iterations, init_policy=init_policy, sets=sets
+            exp,
+            mode=mode,
+            iterations=iterations,
+            init_policy=init_policy,
+            design=set_values(sets),
         )
         run_dir, payload = open_run(exp, file, out, resume)
         algorithm = exp.training.type

@@ -1,7 +1,7 @@
 """The one place where the command line changes an experiment, always re-validated.
 
-Every override (``--set``, ``--mode``, ``--iterations``, ``--init-policy``, ``--policy``,
-``--terrain``, a benchmark's population) goes through ``override``: the experiment as
+Every override (a design, another training algorithm, iterations, an initial policy, a
+policy, a terrain, a benchmark's population) goes through ``override``: the experiment as
 plain data, the change merged in, the whole validated again, so a change is checked
 exactly as the same key in a file would be.
 """
@@ -12,14 +12,15 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given
 from legforge.api.registry import did_you_mean
 from legforge.config.schema import Experiment, TrainingConfig, experiment_model
 
 
-def override(exp: Experiment, changes: dict[str, Any], where: str) -> Experiment:
+def override(exp: Experiment, changes: dict[str, Any], where: str | tuple[str, Any]) -> Experiment:
     """``exp`` with ``changes`` merged in (nested mappings merge key by key), validated;
-    ``where`` names the option in an error (e.g. ``--iterations 0``). The keys the
+    ``where`` names the change in an error: an option and its value (``("iterations",
+    0)``, spelt as the user wrote it: ``legforge.api.errors.given``) or a label. The keys the
     experiment left out stay left out (defaults again), so that what a user gave stays
     told apart from what the policy fixes (``learn.policy.simulated``)."""
     full = exp.model_dump(mode="json")
@@ -30,7 +31,8 @@ def override(exp: Experiment, changes: dict[str, Any], where: str) -> Experiment
         err = exc.errors()[0]
         key = ".".join(str(p) for p in err["loc"] if not str(p).startswith("function-"))
         msg = err["msg"].removeprefix("Value error, ")
-        raise UserError(f"{where}: {msg} (key {key}).") from None
+        label = given(*where) if isinstance(where, tuple) else where
+        raise UserError(f"{label}: {msg} (key {key}).") from None
 
 
 def _merge(data: dict, full: dict, changes: dict) -> dict:
@@ -49,12 +51,13 @@ def _merge(data: dict, full: dict, changes: dict) -> dict:
 
 
 def with_algorithm(exp: Experiment, name: str) -> Experiment:
-    """``--mode NAME``: train with another algorithm; the common training keys stay, the
+    """Train with algorithm ``name`` instead; the common training keys stay, the
     previous algorithm's own options go."""
     known = sorted(exp.registry.kinds["trainers"])
     if name not in known:
         raise UserError(
-            f"--mode {name}: no training algorithm of that name. Installed: {', '.join(known)}."
+            f"{given('mode', name)}: no training algorithm of that name. "
+            f"Installed: {', '.join(known)}."
             f"{did_you_mean(name, known)}"
         )
     if name == exp.training.type:
@@ -74,58 +77,65 @@ def parse_sets(sets: list[str], dims, robot_name: str) -> dict[str, float]:
 
 
 def set_values(sets: list[str]) -> dict[str, float]:
-    """``--set NAME=VALUE`` pairs as a design ``{name: value}``, unchecked against a robot."""
+    """``NAME=VALUE`` pairs as a design ``{name: value}``, unchecked against a robot."""
     values = {}
     for item in sets:
         name, sep, raw = item.partition("=")
         name = name.strip()
         if not sep:
-            raise UserError(f"--set {item!r}: write NAME=VALUE, e.g. thigh_length_scale=1.2")
+            raise UserError(
+                f"{given('sets', repr(item))}: write NAME=VALUE, e.g. thigh_length_scale=1.2"
+            )
         try:
             values[name] = float(raw)
         except ValueError:
-            raise UserError(f"--set {name}={raw}: the value must be a number") from None
+            raise UserError(
+                f"{given('sets', f'{name}={raw}')}: the value must be a number"
+            ) from None
     return values
 
 
 def checked_design(
-    values: dict[str, float], dims, robot_name: str, where: str = "--set"
+    values: dict[str, float], dims, robot_name: str, where: str = "sets"
 ) -> dict[str, float]:
     """A design ``{name: value}`` (some of ``dims``' parameters; the others stay nominal),
-    each name the robot's and each value within its bounds; ``where`` names it in errors."""
+    each name the robot's and each value within its bounds; ``where``: the option that
+    gave it, named in errors (``sets``: NAME=VALUE strings; ``design_values``: a mapping)."""
     by_name = {d.name: d for d in dims}
     for name, value in values.items():
         if name not in by_name:
             raise UserError(
-                f"{where} {name}: robot {robot_name} has no design parameter '{name}'. "
+                f"{given(where, name)}: robot {robot_name} has no design parameter '{name}'. "
                 f"Valid: {', '.join(by_name) or 'none'}.{did_you_mean(name, by_name)}"
             )
         dim = by_name[name]
         if isinstance(value, bool) or not isinstance(value, int | float):
-            raise UserError(f"{where} {name}={value!r}: the value must be a number")
+            raise UserError(f"{given(where, f'{name}={value!r}')}: the value must be a number")
         if not dim.low <= value <= dim.high:
             raise UserError(
-                f"{where} {name}={value:g}: outside its bounds [{dim.low:g}, {dim.high:g}] "
+                f"{given(where, f'{name}={value:g}')}: outside its bounds "
+                f"[{dim.low:g}, {dim.high:g}] "
                 f"(nominal {dim.nominal:g})"
             )
     return {name: float(value) for name, value in values.items()}
 
 
-def with_nominal(exp: Experiment, sets: list[str]) -> Experiment:
-    """``--set``: the nominal design moved to ``NAME=VALUE`` pairs (the design a specialised
-    policy trains on)."""
-    if not sets:
+def with_nominal(exp: Experiment, values: dict[str, float], where: str = "sets") -> Experiment:
+    """The nominal design moved to ``values`` ``{name: value}`` (the design a specialised
+    policy trains on); ``where``: the option that gave them."""
+    if not values:
         return exp
-    values = parse_sets(sets, exp.robot.design, exp.robot.type)  # entries carry the bounds
+    values = checked_design(values, exp.robot.design, exp.robot.type, where)
     design = [
         {**e.model_dump(mode="json"), **({"nominal": values[e.name]} if e.name in values else {})}
         for e in exp.robot.design
     ]
-    return override(exp, {"robot": {"design": design}}, f"--set {' '.join(sets)}")
+    shown = " ".join(f"{k}={v:g}" for k, v in values.items())
+    return override(exp, {"robot": {"design": design}}, (where, shown))
 
 
 def with_terrain(exp: Experiment, spec: str | None) -> Experiment:
-    """``--terrain NAME[:PRESET]``: the experiment's terrain replaced."""
+    """The experiment's terrain replaced by ``spec``, ``NAME[:PRESET]``."""
     if not spec:
         return exp
     name, _, preset = spec.partition(":")
@@ -136,7 +146,8 @@ def with_terrain(exp: Experiment, spec: str | None) -> Experiment:
     except ValidationError as exc:
         err = exc.errors()[0]
         raise UserError(
-            f"--terrain {spec}: {err['msg']}. Write NAME or NAME:PRESET with a preset easy, "
+            f"{given('terrain', spec)}: {err['msg']}. Write NAME or NAME:PRESET with a preset "
+            "easy, "
             f"mid or hard (terrains: {', '.join(sorted(exp.registry.kinds['terrains']))})."
         ) from None
 
@@ -147,14 +158,14 @@ def apply_training_options(
     mode: str | None = None,
     iterations: int | None = None,
     init_policy: str | None = None,
-    sets: list[str] = (),
+    design: dict[str, float] | None = None,
 ) -> Experiment:
-    """``legforge train``'s options, in the order a user reads them."""
+    """``legforge train``'s options, in the order a user reads them: another algorithm,
+    iterations, an initial policy, the nominal design ``{name: value}``."""
     if mode is not None:
         exp = with_algorithm(exp, mode)
     changes = {"iterations": iterations, "init_policy": init_policy}
-    changes = {k: v for k, v in changes.items() if v is not None}
-    if changes:
-        where = " ".join(f"--{k.replace('_', '-')} {v}" for k, v in changes.items())
-        exp = override(exp, {"training": changes}, where)
-    return with_nominal(exp, list(sets))
+    for key, value in changes.items():
+        if value is not None:
+            exp = override(exp, {"training": {key: value}}, (key, value))
+    return with_nominal(exp, design or {}, "design_values")

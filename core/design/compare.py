@@ -20,7 +20,7 @@ import numpy as np
 from scipy import stats
 
 from legforge import numerics
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given, option
 from legforge.config.schema import Experiment
 from legforge.learn.adaptation import Adapter, evaluate_policy
 from legforge.learn.policy import load_policy, resolve, simulated
@@ -112,7 +112,7 @@ def compared_designs(dims, cfg, seed: int) -> tuple[list | None, list[np.ndarray
         raise UserError(
             f"compare: the grid covers 2-D design spaces; this one has {len(dims)} "
             f"parameters ({', '.join(d.name for d in dims)}): give compare.designs (or "
-            "--designs N) to score N designs drawn by Latin hypercube."
+            f"{option('designs')} N) to score N designs drawn by Latin hypercube."
         )
     axes = [np.linspace(d.low, d.high, cfg.grid) for d in dims]
     return axes, [np.array(p) for p in itertools.product(*axes)]
@@ -129,11 +129,11 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None, resume: bool = Fa
     cfg = exp.compare
     if not cfg.meta or not cfg.naive:
         raise UserError("compare: give compare.meta and compare.naive (policy names or paths).")
-    given = exp
+    as_given = exp
     meta, exp = resolve(exp, cfg.meta, "compare.meta")  # what is simulated: the meta-policy's
     naive = load_policy(cfg.naive)
     specialised = [load_policy(name) for name in cfg.specialised]
-    observed = _check_policies(exp, given, meta, naive, specialised)
+    observed = _check_policies(exp, as_given, meta, naive, specialised)
     seeds = [exp.seed + s for s in range(cfg.seeds)]
     numerics.fix_scoring_threads()
     factory = model_factory(exp, observed=observed)
@@ -143,7 +143,7 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None, resume: bool = Fa
     spec_scores = [{"specialised": [], "meta_adapted": []} for _ in specialised]
     path = out_dir / "compare.json"
     done = kept_seeds(path, settings, seeds, scores, spec_scores) if resume else []
-    _open_folder(out_dir, exp, given, resume)
+    _open_folder(out_dir, exp, as_given, resume)
     per_seed = len(designs) + len(specialised)
     step, total = len(done) * per_seed, len(seeds) * per_seed
 
@@ -176,13 +176,13 @@ def run_compare(exp: Experiment, out_dir: Path, progress=None, resume: bool = Fa
     return result
 
 
-def _check_policies(exp: Experiment, given: Experiment, meta, naive, specialised) -> dict:
+def _check_policies(exp: Experiment, as_given: Experiment, meta, naive, specialised) -> dict:
     """The design ranges the compared policies share; an error where the naive or a
     specialised policy was trained for another robot, MDP or design space."""
     for pol in (naive, *specialised):
         if pol.experiment.robot.type != exp.robot.type:
             raise UserError(f"compare: {pol.path} is a policy for {pol.experiment.robot.type}.")
-        theirs = simulated(pol, given, f"compare ({pol.path})").model_dump(mode="json")
+        theirs = simulated(pol, as_given, f"compare ({pol.path})").model_dump(mode="json")
         ours = exp.model_dump(mode="json")
         for section in ("environment", "robot"):
             if theirs[section] != ours[section]:
@@ -201,11 +201,11 @@ def _check_policies(exp: Experiment, given: Experiment, meta, naive, specialised
     return ranges[0]
 
 
-def _open_folder(out_dir: Path, exp: Experiment, given: Experiment, resume: bool) -> None:
+def _open_folder(out_dir: Path, exp: Experiment, as_given: Experiment, resume: bool) -> None:
     if not resume and (out_dir / "compare.json").exists():
         raise UserError(
-            f"{out_dir} already holds a comparison (compare.json); use --resume {out_dir} to "
-            "score only the seeds it lacks, or another --out."
+            f"{out_dir} already holds a comparison (compare.json); use {given('resume', out_dir)}"
+            f" to score only the seeds it lacks, or another {option('out')}."
         )
     out_dir.mkdir(parents=True, exist_ok=True)
     folder = RunFolder(out_dir)
@@ -213,7 +213,7 @@ def _open_folder(out_dir: Path, exp: Experiment, given: Experiment, resume: bool
         folder.record_resume(exp.model_dump(mode="json"))
     else:
         folder.write_config(
-            exp.model_dump(mode="json"), given.model_dump(mode="json", exclude_unset=True)
+            exp.model_dump(mode="json"), as_given.model_dump(mode="json", exclude_unset=True)
         )
         folder.record_start(exp.model_dump(mode="json"))
 
@@ -245,17 +245,18 @@ def kept_seeds(path: Path, settings: dict, seeds, scores, spec_scores) -> list:
     to ``scores`` and ``spec_scores``; a clear error if it was made under other settings."""
     if not path.exists():
         raise UserError(
-            f"compare --resume: {path} does not exist; there is no comparison to go on with "
-            "in that folder (run without --resume to start one)."
+            f"compare {option('resume')}: {path} does not exist; there is no comparison to go "
+            f"on with in that folder (run without {option('resume')} to start one)."
         )
     stored = json.loads(path.read_text())
     theirs = stored.get("settings", {})
     differ = sorted(k for k in settings.keys() | theirs.keys() if settings.get(k) != theirs.get(k))
     if differ:
         raise UserError(
-            f"compare --resume: {path} was made under other settings ({', '.join(differ)} "
+            f"compare {option('resume')}: {path} was made under other settings "
+            f"({', '.join(differ)} "
             "differ); its scores cannot be pooled with this file's. Resume with the file it "
-            "was made with, or give another --out."
+            f"was made with, or give another {option('out')}."
         )
     keep = [i for i, s in enumerate(stored["seeds"]) if s in seeds]
     rows = [*stored["grid"], *stored["specialised"]]

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given
 from legforge.api.registry import get_registry
 from legforge.config.schema import experiment_model
 from legforge.runs.atomic import atomic_write_bytes
@@ -27,7 +27,7 @@ DESIGNS = ("best", "nominal")
 def run_design(run_dir: Path, which: str = "best"):
     """The experiment of run folder ``run_dir`` and its ``which`` design ``{name: value}``."""
     if which not in DESIGNS:
-        raise UserError(f"--design {which}: give one of {', '.join(DESIGNS)}.")
+        raise UserError(f"{given('design', which)}: give one of {', '.join(DESIGNS)}.")
     folder = RunFolder(run_dir)
     config = folder.path / "config.yaml"
     summary = folder.read_json("summary.json", derived=True)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given
 from legforge.api.registry import get_registry
 from legforge.config.schema import Experiment
 from legforge.design.generation import EvaluatorSetup, split
@@ -117,7 +117,7 @@ def optimize(
     check that can refuse the run has passed, before the run folder is made."""
     folder = RunFolder(run_dir)
     named = {"policy": policy} if policy else {}
-    given, before = run_config(exp, given=True) | named, run_config(exp) | named
+    as_given, before = run_config(exp, given=True) | named, run_config(exp) | named
     # refuses a policy that does not fit or a key that contradicts it, before any file
     setup, pol, exp = _setup(exp, policy)
     config = run_config(exp)
@@ -129,7 +129,7 @@ def optimize(
     if started is not None:
         started()
     if not (resume and folder.has_run()):  # a new run, or one killed before its config
-        folder.create(config, given)
+        folder.create(config, as_given)
         folder.start_evaluations()
     optimizer = make_optimizer(exp, constraints=constraints)
     recorded = {(r["generation"], r["index"]): r for r in folder.read_evaluations()}
@@ -142,7 +142,7 @@ def optimize(
     except UserError as exc:  # lost workers, a full disk: the run can go on from here
         raise UserError(
             f"{exc} Every evaluation recorded so far is in {folder.evaluations}; continue "
-            f"with --resume {folder.path}."
+            f"with {given('resume', folder.path)}."
         ) from None
     finally:
         executor.close()

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given
 from legforge.config.loader import load_experiment
 from legforge.config.overrides import override
 from legforge.config.schema import Experiment
@@ -90,10 +90,10 @@ def _sized(exp: Experiment, budget: str | None, path: Path) -> Experiment:
         size = {"generations": int(generations), "population": int(population)}
     except ValueError:
         raise UserError(
-            f"--budget {budget}: write paper (each file's own) or GENERATIONSxPOPULATION, "
+            f"{given('budget', budget)}: write paper (each file's own) or GENERATIONSxPOPULATION, "
             "e.g. 10x12."
         ) from None
-    return override(exp, {"optimizer": size}, f"--budget {budget} ({path})")
+    return override(exp, {"optimizer": size}, f"{given('budget', budget)} ({path})")
 
 
 def run_matrix(jobs: list[Job], out: Path, grid: int = 9, progress=None) -> dict:

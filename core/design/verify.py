@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given
 from legforge.config.overrides import override, with_algorithm, with_nominal
 from legforge.config.schema import Experiment, experiment_model
 from legforge.design.generation import EvaluatorSetup
@@ -40,7 +40,9 @@ def verify(
     folder = RunFolder(run_dir)
     exp, summary = _run(folder)
     if iterations < 1:
-        raise UserError(f"--iterations {iterations}: give at least 1 PPO update per fine-tune.")
+        raise UserError(
+            f"{given('iterations', iterations)}: give at least 1 PPO update per fine-tune."
+        )
     names = exp.design_names
     designs = {
         "best": [summary["best_design"][n] for n in names],
@@ -54,7 +56,9 @@ def verify(
         weights[label] = {"actor": payload["actor"], "critic": payload["critic"]}
     count = exp.evaluation.verify_seeds if seeds is None else seeds
     if count < 1:
-        raise UserError(f"--seeds {count}: give at least 1 fresh seed (2 or more for an interval).")
+        raise UserError(
+            f"{given('seeds', count)}: give at least 1 fresh seed (2 or more for an interval)."
+        )
     fresh = verify_seeds(exp.seed, count)
     scorers = {label: _scorer(exp, w) for label, w in weights.items()}
 
@@ -116,8 +120,8 @@ def fine_tune_experiment(exp: Experiment, design: list[float], iterations: int) 
         {"training": {"iterations": iterations, "init_policy": exp.policy, "terrains": None}},
         "verify",
     )
-    sets = [f"{n}={v!r}" for n, v in zip(exp.design_names, design, strict=True)]
-    return with_nominal(tuned, sets)
+    values = dict(zip(exp.design_names, map(float, design), strict=True))
+    return with_nominal(tuned, values, "design_values")
 
 
 def _fine_tune(exp: Experiment, out: Path, progress, label: str) -> Path:

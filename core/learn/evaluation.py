@@ -3,7 +3,7 @@ trajectory generator alone (zero actions) under an experiment file."""
 
 from __future__ import annotations
 
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given, option
 from legforge.config.loader import load_experiment
 from legforge.config.overrides import checked_design, override, with_terrain
 from legforge.learn.adaptation import Adapter, evaluate_policy
@@ -15,15 +15,20 @@ from legforge.sim.env import BatchEnv
 
 def evaluate_command(
     policy_name, robot, design: dict, terrain, adapt, episodes, seconds, seed, generator=None,
-    where: str = "--set",
+    where: str = "sets",
 ) -> dict:  # fmt: skip
     """``legforge evaluate``: ``design`` ``{name: value}`` (the others nominal; ``where``
     names it in errors)."""
     if (policy_name is None) == (generator is None):
-        raise UserError("evaluate: give either --policy P or --generator FILE, not both.")
+        raise UserError(
+            f"evaluate: give either {option('policy')} P or {option('generator')} FILE, not both."
+        )
     if generator is not None:
         if adapt:
-            raise UserError("--adapt: the trajectory generator alone (--generator) has no policy.")
+            raise UserError(
+                f"{option('adapt')}: the trajectory generator alone ({option('generator')}) "
+                "has no policy."
+            )
         policy, exp = None, load_experiment(generator)
     else:
         policy = load_policy(policy_name)
@@ -31,13 +36,17 @@ def evaluate_command(
     exp = with_terrain(exp, terrain)
     if robot is not None and robot != exp.robot.type:
         raise UserError(
-            f"--robot {robot}: policy {policy.path} was trained for robot '{exp.robot.type}' "
+            f"{given('robot', robot)}: policy {policy.path} was trained for robot "
+            f"'{exp.robot.type}' "
             f"(its design vector is part of the observation)."
             if policy
-            else f"--robot {robot}: {generator} is for robot '{exp.robot.type}'."
+            else f"{given('robot', robot)}: {generator} is for robot '{exp.robot.type}'."
         )
     if episodes < 1 or seconds <= 0:
-        raise UserError("--episodes must be at least 1 and --seconds positive.")
+        raise UserError(
+            f"{given('episodes', episodes)}, {given('seconds', seconds)}: give at least 1 "
+            "episode and a positive length."
+        )
     factory = model_factory(exp)
     design = design_with(factory.dims, checked_design(design, factory.dims, exp.robot.type, where))
     device = resolve_device(exp.training.device)
@@ -71,7 +80,7 @@ def evaluate_command(
 
 def _adapted(exp, factory, policy, learner, env, design, adapt: int, seed: int) -> dict:
     """The policy after ``adapt`` adaptation updates at ``design``, scored as before them."""
-    adaptation = override(exp, {"adaptation": {"updates": adapt}}, f"--adapt {adapt}").adaptation
+    adaptation = override(exp, {"adaptation": {"updates": adapt}}, ("adapt", adapt)).adaptation
     device = resolve_device(exp.training.device)
     adapter = Adapter(
         factory,

@@ -41,9 +41,7 @@ def export_onnx(policy: Policy, design: np.ndarray, out: Path, adapt: int = 0) -
     learner = Learner(env, exp.training, steps=1)
     weights = policy.weights
     if adapt > 0:
-        adaptation = override(
-            exp, {"adaptation": {"updates": adapt}}, f"--adapt {adapt}"
-        ).adaptation
+        adaptation = override(exp, {"adaptation": {"updates": adapt}}, ("adapt", adapt)).adaptation
         adapter = Adapter(
             factory,
             exp.training,

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given
 from legforge.config.overrides import with_terrain
 from legforge.learn.policy import simulated
 
@@ -37,7 +37,7 @@ def render_clip(
 
     out = Path(out)
     if out.suffix.lower() not in FORMATS:
-        raise UserError(f"--out {out}: write a .gif or an .mp4 file.")
+        raise UserError(f"{given('out', out)}: write a .gif or an .mp4 file.")
     if out.suffix.lower() == ".mp4" and (width % 16 or height % 16):
         raise UserError(f"MP4 frames need sizes divisible by 16; got {width} x {height}.")
     exp = with_terrain(simulated(policy), terrain)

@@ -18,7 +18,7 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given, option
 from legforge.api.learning import Stats
 from legforge.api.registry import get_registry
 from legforge.config.schema import Experiment, experiment_model
@@ -271,8 +271,9 @@ def open_run(
         stored = None
     if stored is not None and stored.training.type != exp.training.type:
         raise UserError(
-            f"--resume {folder.path}: that run trains with '{stored.training.type}', not "
-            f"'{exp.training.type}'; resume with --mode {stored.training.type} (or the file's "
+            f"{given('resume', folder.path)}: that run trains with '{stored.training.type}', "
+            f"not '{exp.training.type}'; resume with {given('mode', stored.training.type)} "
+            "(or the file's "
             "training.type)."
         )
     saved = _identity(stored.model_dump(mode="json")) if stored is not None else None
@@ -281,9 +282,9 @@ def open_run(
         saved = saved or {}
         diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
         raise UserError(
-            f"--resume {folder.path}: the run was made from a different experiment "
+            f"{given('resume', folder.path)}: the run was made from a different experiment "
             f"(sections that differ: {', '.join(diff)}). Resume with the same file and "
-            f"--set/--mode options, or with {folder.path / 'config.yaml'}."
+            f"{option('sets')} and {option('mode')} options, or with {folder.path / 'config.yaml'}."
         )
     return folder.path, payload
 

@@ -19,7 +19,7 @@ from pathlib import Path
 import yaml
 
 from legforge.api import DEFAULT_BACKEND
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given, option
 from legforge.runs import provenance
 from legforge.runs.atomic import atomic_write_bytes
 
@@ -59,7 +59,8 @@ class RunFolder:
             self.last_checkpoint.exists()
         ):
             raise UserError(
-                f"{self.path} already holds a run; use --resume {self.path} or another --out."
+                f"{self.path} already holds a run; use {given('resume', self.path)} or another "
+                f"{option('out')}."
             )
 
     def create(self, config: dict, given: dict | None = None) -> None:
@@ -125,15 +126,16 @@ class RunFolder:
         """The training checkpoint a resume continues from, or an error saying why there is none."""
         if not self.path.is_dir():
             raise UserError(
-                f"--resume {self.path}: no such folder; the run was never started there. "
-                "Start a new run (without --resume)."
+                f"{given('resume', self.path)}: no such folder; the run was never started "
+                f"there. Start a new run (without {option('resume')})."
             )
         if not self.last_checkpoint.exists():
             raise UserError(
-                f"--resume {self.path}: the run holds no checkpoint yet (it stopped before its "
+                f"{given('resume', self.path)}: the run holds no checkpoint yet (it stopped "
+                "before its "
                 f"first, every training.checkpoint_every iterations), so there is nothing to "
-                f"resume. Start it again with --out {self.path} after removing the folder, or "
-                "with another --out."
+                f"resume. Start it again with {given('out', self.path)} after removing the "
+                f"folder, or with another {option('out')}."
             )
         return self.last_checkpoint
 
@@ -142,14 +144,17 @@ class RunFolder:
         experiment as an older legforge recorded it, also accepted)."""
         path = self.path / "config.yaml"
         if not path.exists():
-            raise UserError(f"--resume {self.path}: no config.yaml there; not a legforge run.")
+            raise UserError(
+                f"{given('resume', self.path)}: no config.yaml there; not a legforge run."
+            )
         try:
             saved = yaml.safe_load(path.read_text())
         except (yaml.YAMLError, UnicodeDecodeError):
             saved = None
         if not isinstance(saved, dict):
             raise UserError(
-                f"--resume {self.path}: {path.name} is damaged, so the run cannot be checked "
+                f"{given('resume', self.path)}: {path.name} is damaged, so the run cannot be "
+                "checked "
                 f"against the experiment. Restore it (it is the experiment the run was started "
                 "with, as `legforge validate` resolves it) or start a new run."
             )
@@ -158,7 +163,7 @@ class RunFolder:
         if saved != config and saved != before:
             keys = sorted(k for k in set(saved) | set(config) if saved.get(k) != config.get(k))
             raise UserError(
-                f"--resume {self.path}: the run was made from a different experiment "
+                f"{given('resume', self.path)}: the run was made from a different experiment "
                 f"(sections that differ: {', '.join(keys)}). Resume with the file it was made "
                 f"from, or start a new run."
             )

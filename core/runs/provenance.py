@@ -14,6 +14,7 @@ import warnings
 from importlib import metadata
 
 from legforge import numerics
+from legforge.api.errors import given
 
 # The CPU features that decide which kernels a library may pick.
 ISA_FLAGS = (
@@ -115,7 +116,7 @@ def warn_if_different(where: str, saved: dict | None, now: dict) -> list[str]:
     diff = differences(saved, now)
     if diff:
         warnings.warn(
-            f"--resume {where}: this machine computes differently from the one the run was "
+            f"{given('resume', where)}: this machine computes differently from the one the run was "
             f"started on ({'; '.join(diff)}; CPU then {saved.get('cpu')}, now {now.get('cpu')}). "
             "The evaluations already recorded are kept; from here on costs are not those the "
             "first machine would have computed (RELIABILITY.md, 'Same seed, same answer').",

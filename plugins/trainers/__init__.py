@@ -31,7 +31,7 @@ from legforge.api import PluginConfig, Stats, TrainingAlgorithm, TrainingContext
 
 
 class Specialised(TrainingAlgorithm):
-    """PPO on one design: the experiment's nominal design (move it with --set)."""
+    """PPO on one design: the experiment's nominal design (``robot.design``'s nominal values)."""
 
     name = "specialised"
 

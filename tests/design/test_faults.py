@@ -134,7 +134,7 @@ def test_workers_dying_past_the_retry_limit_stop_a_resumable_run(
         optimize(load_experiment(path), out)
     message = str(err.value)
     assert "lost its worker 2 times" in message and "retries is 1" in message
-    assert f"--resume {out}" in message
+    assert f"resume={out}" in message  # as the Python API names it
     assert set(costs(out)) == {(0, 0), (0, 1), (0, 2)}  # what was done is kept
     monkeypatch.undo()
     optimize(load_experiment(path), out, resume=True)

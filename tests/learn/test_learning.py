@@ -490,7 +490,7 @@ def test_a_training_section_of_the_pre_0_1_form_is_an_error_naming_its_key(tiny,
     with pytest.raises(ExperimentError, match="mode") as err:
         load_experiment(old)
     assert str(old) in str(err.value)
-    with pytest.raises(UserError, match="--mode meta: no training algorithm.*fomaml"):
+    with pytest.raises(UserError, match="mode=meta: no training algorithm.*fomaml"):
         with_algorithm(exp, "meta")
 
 

@@ -272,7 +272,9 @@ def test_the_terrain_scan_turns_with_the_heading_and_reads_the_ground():
     qpos = np.array([[0.0, 0.0, 1.0, np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]])
     ground = SimpleNamespace(height_at=lambda xy: 0.5 * xy[..., 0])
     state = SimpleNamespace(base_pos=qpos[:, :3], quat=qpos[:, 3:7])
-    got = observations.terrain_scan(ground, state, np.array([0.5])).reshape(7, 5)  # x from -0.6, y from -0.4
+    got = observations.terrain_scan(ground, state, np.array([0.5])).reshape(
+        7, 5
+    )  # x from -0.6, y from -0.4
     np.testing.assert_allclose(got[6, 2], 0.5, atol=1e-12)  # ahead: ground 0
     np.testing.assert_allclose(got[3, 4], 0.5 + 0.2, atol=1e-12)  # left: ground -0.2
     np.testing.assert_allclose(got[3, 0], 0.5 - 0.2, atol=1e-12)  # right: ground +0.2
