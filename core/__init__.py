@@ -29,6 +29,14 @@ _API = (
     "average",
     "verify",
     "export_design",
+    "plugins",
+    "validate",
+    "schema",
+    "describe",
+    "policies",
+    "report",
+    "render",
+    "reproduce",
 )
 
 

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from legforge.api.errors import ExperimentError, UserError
+from legforge.api.errors import ExperimentError, UserError, given, option
 from legforge.config.loader import load_experiment as _load_file
 from legforge.config.loader import validate_experiment
 from legforge.config.overrides import apply_training_options, checked_design, with_terrain
@@ -37,8 +37,11 @@ def _experiment(exp: Experiment | str | Path | dict) -> Experiment:
     return exp if isinstance(exp, Experiment) else load_experiment(exp)
 
 
-def _run_dir(exp: Experiment, job: str, out) -> Path:
-    return RunFolder.named(exp.output, "python", job, Path(out).expanduser() if out else None).path
+def _run_dir(exp: Experiment, job: str, out, source=None) -> Path:
+    """The job's run folder: ``out``, or under ``output.dir`` named after ``source`` (the
+    experiment's file; ``python`` for an experiment made in Python), the job and the time."""
+    where = Path(out).expanduser() if out else None
+    return RunFolder.named(exp.output, Path(source or "python"), job, where).path
 
 
 def optimize(
@@ -48,13 +51,24 @@ def optimize(
     policy: str | None = None,
     resume: bool = False,
     progress=None,
+    started=None,
+    source: str | Path | None = None,
 ) -> dict:
-    """The design optimisation; its ``summary.json`` with the run folder and every evaluation."""
+    """The design optimisation; its ``summary.json`` with the run folder and every evaluation.
+    ``resume``: go on with the run in ``out``; ``started(run_dir)``: called once every check
+    that can refuse the run has passed; ``source``: the file the run folder is named after."""
     from legforge.design.optimization import optimize as run
 
     exp = _experiment(exp)
-    run_dir = _run_dir(exp, "optimize", out)
-    summary = run(exp, run_dir, policy=policy, resume=resume, progress=progress)
+    run_dir = _run_dir(exp, "optimize", out, source)
+    summary = run(
+        exp,
+        run_dir,
+        policy=policy,
+        resume=resume,
+        progress=progress,
+        started=(lambda: started(run_dir)) if started else None,
+    )
     folder = RunFolder(run_dir)
     return {**summary, "run_dir": str(run_dir), "evaluations": folder.read_evaluations()}
 
@@ -67,12 +81,16 @@ def costmap(
     out: str | Path | None = None,
     policy: str | None = None,
     progress=None,
+    source: str | Path | None = None,
 ) -> dict:
     """Every design of a grid scored for several objectives; ``costmap.json``'s contents."""
+    from legforge.api.registry import get_registry
     from legforge.design.costmap import costmap as run
 
     exp = _experiment(exp)
-    run_dir = _run_dir(exp, "costmap", out)
+    for name in objectives or ():
+        get_registry().get("objectives", name)  # an unknown name: before any folder
+    run_dir = _run_dir(exp, "costmap", out, source)
     data = run(exp, run_dir, grid, policy=policy, objectives=objectives, progress=progress)
     return {**data, "run_dir": str(run_dir)}
 
@@ -82,16 +100,26 @@ def compare(
     *,
     out: str | Path | None = None,
     resume: bool = False,
+    terrain: str | None = None,
     progress=None,
+    source: str | Path | None = None,
+    **options,
 ) -> dict:
     """Meta against naive (and specialised) policies, as ``legforge compare``:
-    ``compare.json``'s contents and the folder; ``resume`` keeps the seeds ``out`` holds."""
+    ``compare.json``'s contents and the folder; ``resume`` keeps the seeds ``out`` holds.
+    ``options``: keys of the ``compare`` section (``grid``, ``designs``, ``episodes``,
+    ``seeds``); ``terrain``: ``NAME[:PRESET]`` instead of the file's."""
+    from legforge.config.overrides import override
     from legforge.design.compare import run_compare
 
     exp = _experiment(exp)
+    for key, value in options.items():
+        if value is not None:
+            exp = override(exp, {"compare": {key: value}}, (key, value))
+    exp = with_terrain(exp, terrain)
     if resume and out is None:
-        raise UserError("compare(resume=True): give out, the folder whose seeds to keep.")
-    run_dir = _run_dir(exp, "compare", out)
+        raise UserError(f"compare {option('resume')}: give the folder whose seeds to keep.")
+    run_dir = _run_dir(exp, "compare", out, source)
     return {**run_compare(exp, run_dir, progress=progress, resume=resume), "run_dir": str(run_dir)}
 
 
@@ -105,10 +133,14 @@ def train(
     design: dict[str, float] | None = None,
     resume: str | Path | None = None,
     progress=None,
+    started=None,
+    source: str | Path | None = None,
 ) -> dict:
     """Train a policy; the last checkpoint's path and the rows of ``train.jsonl``.
     ``mode``: another training algorithm; ``init_policy``: the policy to start from;
-    ``design``: the nominal design ``{name: value}`` (a specialised policy's)."""
+    ``design``: the nominal design ``{name: value}`` (a specialised policy's);
+    ``resume``: a run folder to go on with; ``started(run_dir, algorithm)``: called once
+    the run is built."""
     import json
 
     from legforge.learn.training import open_run
@@ -118,8 +150,10 @@ def train(
         _experiment(exp), mode=mode, iterations=iterations, init_policy=init_policy, design=design
     )
     out = Path(out).expanduser() if out else None
-    run_dir, payload = open_run(exp, Path("python"), out, Path(resume) if resume else None)
-    last = run(exp, run_dir, resume=payload, progress=progress)
+    resume = Path(resume).expanduser() if resume else None
+    run_dir, payload = open_run(exp, Path(source or "python"), out, resume)
+    hook = (lambda: started(run_dir, exp.training.type)) if started else None
+    last = run(exp, run_dir, resume=payload, progress=progress, started=hook)
     rows = [json.loads(line) for line in (run_dir / "train.jsonl").read_text().splitlines()]
     return {"run_dir": str(run_dir), "checkpoint": str(last), "rows": rows}
 
@@ -134,7 +168,7 @@ def _design(policy, design: dict[str, float] | None) -> np.ndarray:
 
 
 def evaluate(
-    policy: str,
+    policy: str | None,
     design: dict[str, float] | None = None,
     *,
     terrain: str | None = None,
@@ -142,14 +176,19 @@ def evaluate(
     episodes: int = 100,
     seconds: float = 20.0,
     seed: int = 0,
+    robot: str | None = None,
+    generator: str | Path | None = None,
 ) -> dict:
-    """``legforge evaluate --json``: a policy on a design (default nominal), before and after
-    ``adapt`` adaptation updates: reward, velocity errors, yaw-rate error, falls."""
+    """``legforge evaluate``: a policy on a design (default nominal), before and after
+    ``adapt`` adaptation updates: reward, velocity errors, yaw-rate error, falls.
+    ``generator``: instead of a policy, an experiment file whose trajectory generator
+    walks alone (zero actions); ``robot``: the robot it must be for."""
     from legforge.learn.evaluation import evaluate_command
 
     return evaluate_command(
-        policy, None, design or {}, terrain, adapt, episodes, seconds, seed, where="design_values"
-    )
+        policy, robot, design or {}, terrain, adapt, episodes, seconds, seed, generator,
+        where="design_values",
+    )  # fmt: skip
 
 
 def adapt(policy: str, design: dict[str, float] | None = None, updates: int | None = None) -> dict:
@@ -227,16 +266,235 @@ def terrain(exp: Experiment, spec: str) -> Experiment:
     return with_terrain(exp, spec)
 
 
+def plugins() -> dict[str, list[dict]]:
+    """Every installed plugin by kind: ``name``, ``distribution``, ``description``."""
+    from legforge.api.registry import KINDS, get_registry
+
+    kinds = get_registry().kinds
+    return {
+        kind: [
+            {"name": i.name, "distribution": i.distribution, "description": i.description}
+            for i in sorted(kinds[kind].values(), key=lambda i: i.name)
+        ]
+        for kind in KINDS
+    }
+
+
+def validate(file: str | Path) -> dict:
+    """``legforge validate``: the file checked, what it optimises, and the policy that
+    scores it (``policy``, or ``no_policy``: why none does, where the file names none)."""
+    from legforge.learn.policy import AUTO, resolve
+
+    exp = load_experiment(file)
+    found = {"policy": None, "no_policy": None}
+    try:  # the policy it names (or the one that fits) must fit it, and it the policy
+        policy, _ = resolve(exp, source=str(file))
+        found["policy"] = Path(policy.path).stem
+    except UserError as exc:
+        if exp.policy not in (None, AUTO):
+            raise UserError(f"{file}, key policy ({exp.policy}): {exc}") from None
+        found["no_policy"] = str(exc)
+    return {
+        "file": str(file),
+        "robot": exp.robot.type,
+        "design": [
+            {"name": d.name, "low": d.low, "high": d.high, "nominal": d.nominal}
+            for d in exp.robot.design
+        ],
+        "terrain": exp.terrain.type,
+        "objectives": exp.objective_names,
+        "optimizer": exp.optimizer.type,
+        "executor": exp.executor.type,
+        "seed": exp.seed,
+        **found,
+    }
+
+
+def schema(markdown: bool = False) -> dict | str:
+    """The experiment format as a JSON schema, every installed plugin's options included;
+    ``markdown``: the reference page (docs/experiment-files.md) instead."""
+    from legforge.config.schema import experiment_model
+
+    schema = experiment_model().model_json_schema()
+    if markdown:
+        from legforge.config.reference import markdown as reference
+
+        return reference(schema)
+    return schema
+
+
+def describe(robot: str, design: dict[str, float] | None = None) -> dict:
+    """``legforge describe``: a design as built (masses, link lengths, joint limits,
+    armature, standing height). ``robot``: a robot plugin's name, or an experiment file
+    (its robot and design space); ``design``: ``{name: value}``, the others nominal."""
+    from legforge.sim.builders import described, experiment_robot_dims, robot_dims
+
+    if str(robot).endswith((".yaml", ".yml")):
+        bot, dims = experiment_robot_dims(load_experiment(robot))
+        label = f"{bot.name} ({robot})"
+    else:
+        (bot, dims), label = robot_dims(robot), robot
+    values = checked_design(design or {}, dims, label, "design_values")
+    return {"robot": label, **described(bot, dims, values)}
+
+
+def policies(name: str | None = None) -> list[dict] | dict:
+    """The shipped policies' cards (``name``: one whole card)."""
+    from legforge.learn.cards import describe as card
+    from legforge.learn.cards import shipped_names
+
+    return card(name) if name else [card(n) for n in shipped_names()]
+
+
+def policies_table() -> str:
+    """MODELS.md's table of shipped policies, as markdown."""
+    from legforge.learn.cards import markdown_table
+
+    return markdown_table()
+
+
+def report(run: str | Path, costmap: str | Path | None = None) -> dict:
+    """``legforge report``: the run folder's plots made; its summary, best candidates,
+    verification (``verify.json``) and provenance (``run.json``, with what each resume
+    computed differently) returned."""
+    from legforge.design.report import report as make_report
+    from legforge.runs.provenance import differences
+
+    run = Path(run).expanduser()
+    result = make_report(run, Path(costmap).expanduser() if costmap else None)
+    record = result["provenance"] or {}
+    for later in record.get("resumed") or []:
+        later["differences"] = differences(record.get("started") or {}, later)
+    verified = RunFolder(run).read_json("verify.json", derived=True)
+    return {**result, "verify": verified}
+
+
+def render(
+    out: str | Path,
+    policy: str | None = None,
+    *,
+    run: str | Path | None = None,
+    design: dict[str, float] | None = None,
+    robot: str | None = None,
+    terrain: str | None = None,
+    seconds: float = 4.0,
+    speed: float = 0.6,
+    width: int = 480,
+    height: int = 352,
+    fps: int = 25,
+) -> dict:
+    """``legforge render``: an offscreen clip of a design walking at ``speed`` (``run``: an
+    optimisation's nominal and best designs side by side, by its policy unless ``policy``
+    is given); ``{"out": path, "side_by_side": bool}``."""
+    from legforge.learn.policy import design_with, load_policy
+    from legforge.learn.render import render_clip
+    from legforge.sim.builders import design_dims
+
+    summary = None
+    if run is not None:
+        summary = RunFolder(Path(run).expanduser()).read_json("summary.json")
+        if summary is None:
+            raise UserError(f"{given('run', run)}: no summary.json there; is the run finished?")
+        policy = policy or summary["policy"]
+    if policy is None:
+        raise UserError(f"give {option('policy')} (or {option('run')}, which names its policy).")
+    pol = load_policy(policy)
+    if robot is not None and robot != pol.experiment.robot.type:
+        raise UserError(
+            f"{given('robot', robot)}: the policy is for '{pol.experiment.robot.type}'."
+        )
+    dims, labels = design_dims(pol.experiment), None
+    if summary is None:
+        designs = [_design(pol, design)]
+    else:
+        designs = [design_with(dims, summary[k]) for k in ("nominal_design", "best_design")]
+        labels = ["nominal design", "best design"]
+    path = render_clip(
+        pol, designs, Path(out).expanduser(), seconds=seconds, command=(speed, 0.0, 0.0),
+        width=width, height=height, fps=fps, terrain=terrain, labels=labels,
+    )  # fmt: skip
+    return {"out": str(path), "side_by_side": summary is not None}
+
+
+def reproduce(
+    directory: str | Path,
+    out: str | Path = "~/legforge-runs/paper",
+    *,
+    budget: str = "paper",
+    seeds: int = 2,
+    grid: int = 9,
+    only: str = "*",
+    maps: bool = True,
+    runs: bool = True,
+    unadapted: bool = False,
+    dry_run: bool = False,
+    progress=None,
+) -> dict:
+    """``legforge reproduce``: every file of ``directory`` run to the end (a cost map per
+    terrain and seed, every optimisation), skipping what is finished; ``reproduce.json``'s
+    contents and ``table`` (reproduce.md). ``dry_run``: only ``jobs``, each with whether
+    it is done."""
+    from legforge.design.reproduce import plan, run_matrix, table
+
+    jobs = plan(
+        Path(directory), budget=budget, seeds=seeds, only=only, maps=maps, runs=runs,
+        unadapted=unadapted,
+    )  # fmt: skip
+    root = Path(out).expanduser()
+    if dry_run:
+        listed = []
+        for job in jobs:
+            folder = root / ("maps" if job.kind == "map" else "runs") / job.name
+            mark = "costmap.json" if job.kind == "map" else "summary.json"
+            listed.append({"kind": job.kind, "name": job.name, "done": (folder / mark).exists()})
+        return {"jobs": listed}
+    result = run_matrix(jobs, root, grid=grid, progress=progress)
+    return {**result, "table": table(result), "out": str(root)}
+
+
+def bench(kind: str, *args, **kwargs) -> dict:
+    """``legforge bench KIND``: the benchmark of that kind (``env``, ``train``, ``optimize``,
+    ``executors``, ``learn``, ``numerics``) with its arguments (``legforge.bench``)."""
+    import importlib
+
+    where = {"learn": "legforge.bench.learn", "numerics": "legforge.bench.numerics"}
+    module = importlib.import_module(where.get(kind, "legforge.bench.speed"))
+    try:
+        function = getattr(module, f"bench_{kind}")
+    except AttributeError:
+        raise UserError(f"bench {kind}: no such benchmark.") from None
+    return function(*args, **kwargs)
+
+
+def cpu() -> str:
+    """This machine's CPU model, as run.json records it."""
+    from legforge.runs.provenance import cpu_model
+
+    return cpu_model()
+
+
 __all__ = [
     "ExperimentError",
     "UserError",
     "adapt",
     "average",
+    "bench",
+    "compare",
     "costmap",
+    "describe",
     "evaluate",
     "export",
+    "export_design",
     "load_experiment",
     "optimize",
+    "plugins",
+    "policies",
+    "render",
+    "report",
+    "reproduce",
+    "schema",
     "terrain",
     "train",
+    "validate",
+    "verify",
 ]

@@ -35,12 +35,13 @@ def _lint(tree: Path, tmp_path) -> subprocess.CompletedProcess:
 def test_the_layering_contracts_hold(tmp_path):
     r = _lint(_tree(tmp_path), tmp_path)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert "5 kept, 0 broken" in r.stdout
+    assert "6 kept, 0 broken" in r.stdout
 
 
 def test_the_contracts_catch_a_plugin_import_a_layer_upwards_internals_and_rsl_rl(
     tmp_path,
 ):
+    """And a command that reaches past the Python API into the core."""
     tree = _tree(tmp_path)
     env = tree / "legforge" / "sim" / "env.py"
     env.write_text(env.read_text() + "\nimport legforge.plugins.robots, rsl_rl.env  # noqa\n")
@@ -48,9 +49,12 @@ def test_the_contracts_catch_a_plugin_import_a_layer_upwards_internals_and_rsl_r
     factory.write_text(factory.read_text() + "\nimport legforge.learn.ppo  # noqa\n")
     terrain = tree / "legforge" / "plugins" / "terrains" / "__init__.py"
     terrain.write_text(terrain.read_text() + "\nimport legforge.learn.rollout  # noqa\n")
+    command = tree / "legforge" / "cli" / "design.py"
+    command.write_text(command.read_text() + "\nimport legforge.design.report  # noqa\n")
     r = _lint(tree, tmp_path)
     assert r.returncode != 0
-    assert "1 kept, 4 broken" in r.stdout, r.stdout
+    assert "1 kept, 5 broken" in r.stdout, r.stdout
+    assert "legforge.cli.design -> legforge.design.report" in r.stdout, r.stdout
     assert "legforge.sim.env -> rsl_rl" in r.stdout, r.stdout
     assert "legforge.plugins.terrains -> legforge.learn.rollout" in r.stdout, r.stdout
 

@@ -56,6 +56,12 @@ def test_export_round_trip_onnxruntime_matches_the_torch_actor(meta_policy, tmp_
     assert json.loads(out.with_suffix(".json").read_text()) == sidecar
     assert sidecar["design"] == design and sidecar["adapted_updates"] == 1
     assert sidecar["control_rate_hz"] == 50.0 and len(sidecar["pd_gains"]["kp_nm_rad"]) == 12
+    sets = [a for k, v in design.items() for a in ("--set", f"{k}={v}")]
+    r = run_cli(
+        "export", "--policy", meta_policy, *sets, "--adapt", "1", "--out", tmp_path / "c.onnx"
+    )
+    assert r.returncode == 0, r.stderr  # the command line gives the same file
+    assert json.loads((tmp_path / "c.json").read_text()) == sidecar
     # the torch actor adapted the same way, on observations of the same design
     pol = load_policy(str(meta_policy))
     exp = pol.experiment

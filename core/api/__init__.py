@@ -4,6 +4,7 @@ Plugin authors import from here (``from legforge.api import Robot, Terrain, ...`
 from ``legforge`` itself (``hookimpl``); nothing else in legforge is a plugin's concern.
 """
 
+from legforge.api.box import from_uniform, from_unit, to_unit
 from legforge.api.constraints import INFEASIBLE_COST, BuiltDesign, Constraint, ConstraintConfig
 from legforge.api.contracts import (
     DEFAULT_BACKEND,
@@ -80,6 +81,9 @@ __all__ = [
     "TrainingEnv",
     "UserError",
     "envelope_torque",
+    "from_uniform",
+    "from_unit",
+    "to_unit",
     "leg_frames",
     "set_drive",
 ]

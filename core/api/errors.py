@@ -13,6 +13,10 @@ class ExperimentError(UserError):
     """An experiment file does not parse or validate."""
 
 
+class NumericPathWarning(UserWarning):
+    """A run resumed where it computes differently from where it started."""
+
+
 # How an error names an option the user gave: by its keyword argument in the Python API;
 # the command line installs its flags' spelling (``legforge.cli``), so no flag is spelt
 # below it. Core code writes ``given("iterations", 0)`` or ``option("resume")``.

@@ -16,15 +16,13 @@ from legforge.api.errors import UserError, spell_options
 
 # the flag of each option the core names in its errors (its Python keyword), where the
 # flag is not ``--`` and the keyword with dashes
-FLAGS = {"sets": "--set", "design_values": "--set"}
+FLAGS = {"design_values": "--set"}
 
 
 def flag(name: str) -> str:
     """The command-line flag of option ``name``."""
     return FLAGS.get(name, "--" + name.replace("_", "-"))
 
-
-spell_options(flag, lambda name, value: f"{flag(name)} {value}")
 
 app = typer.Typer(
     help="legforge: optimal design of legged robots with meta reinforcement learning.",
@@ -38,7 +36,7 @@ err_console = Console(stderr=True)
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):
     """legforge's own warnings as one plain paragraph on stderr; others as Python shows them."""
-    from legforge.runs.provenance import NumericPathWarning
+    from legforge.api.errors import NumericPathWarning
 
     if issubclass(category, NumericPathWarning):
         err_console.print(f"[bold yellow]warning:[/] {escape(str(message))}", highlight=False)
@@ -65,19 +63,12 @@ def print_error(exc: UserError) -> None:
 @app.command()
 def plugins(as_json: bool = typer.Option(False, "--json", help="Print JSON.")):
     """List every installed plugin by kind: name, distribution, description."""
-    from legforge.api.registry import KINDS, get_registry
+    from legforge import workflows
 
     try:
-        kinds = get_registry().kinds
+        listing = workflows.plugins()
     except UserError as exc:
         fail(exc)
-    listing = {
-        kind: [
-            {"name": i.name, "distribution": i.distribution, "description": i.description}
-            for i in sorted(kinds[kind].values(), key=lambda i: i.name)
-        ]
-        for kind in KINDS
-    }
     if as_json:
         typer.echo(json.dumps(listing, indent=2))
         return
@@ -91,28 +82,24 @@ def plugins(as_json: bool = typer.Option(False, "--json", help="Print JSON.")):
 @app.command()
 def validate(file: Path = typer.Argument(..., help="Experiment YAML file.")):
     """Check an experiment file; print a one-line summary or the errors (exit 2)."""
-    from legforge.config.loader import load_experiment
-    from legforge.learn.policy import AUTO, resolve
+    from legforge import workflows
 
-    scored = ""
     try:
-        exp = load_experiment(file)
-        try:  # the policy it names (or the one that fits) must fit it, and it the policy
-            policy, _ = resolve(exp, source=str(file))
-            scored = f" Scored by policy {Path(policy.path).stem}."
-        except UserError as exc:
-            if exp.policy not in (None, AUTO):
-                raise UserError(f"{file}, key policy ({exp.policy}): {exc}") from None
-            scored = f" No policy to score designs with ({exc})"
+        v = workflows.validate(file)
     except UserError as exc:
         fail(exc)
     space = ", ".join(
-        f"{d.name} [{d.low:g}, {d.high:g}] nominal {d.nominal:g}" for d in exp.robot.design
+        f"{d['name']} [{d['low']:g}, {d['high']:g}] nominal {d['nominal']:g}" for d in v["design"]
+    )
+    scored = (
+        f" Scored by policy {v['policy']}."
+        if v["policy"]
+        else f" No policy to score designs with ({v['no_policy']})"
     )
     typer.echo(
-        f"{file}: valid. robot {exp.robot.type}, design ({space or 'nominal only'}), "
-        f"terrain {exp.terrain.type}, objective {', '.join(exp.objective_names)}, "
-        f"optimizer {exp.optimizer.type}, executor {exp.executor.type}, seed {exp.seed}." + scored
+        f"{file}: valid. robot {v['robot']}, design ({space or 'nominal only'}), "
+        f"terrain {v['terrain']}, objective {', '.join(v['objectives'])}, "
+        f"optimizer {v['optimizer']}, executor {v['executor']}, seed {v['seed']}." + scored
     )
 
 
@@ -123,18 +110,16 @@ def schema(
     ),
 ):
     """Print the JSON schema of the experiment file format (every installed plugin)."""
-    from legforge.config.schema import experiment_model
+    from legforge import workflows
 
     try:
-        model = experiment_model()
+        result = workflows.schema(markdown)
     except UserError as exc:
         fail(exc)
     if markdown:
-        from legforge.config.reference import markdown as reference
-
-        typer.echo(reference(model.model_json_schema()), nl=False)
-        return
-    typer.echo(json.dumps(model.model_json_schema(), indent=2))
+        typer.echo(result, nl=False)
+    else:
+        typer.echo(json.dumps(result, indent=2))
 
 
 @app.command()
@@ -146,45 +131,16 @@ def describe(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """The built design as a user checks it: masses, link lengths, joint limits."""
-    from legforge.config.loader import load_experiment
-    from legforge.config.overrides import parse_sets
-    from legforge.sim.builders import experiment_robot_dims, robot_dims
+    from legforge import workflows
 
     try:
-        if robot.endswith((".yaml", ".yml")):
-            bot, dims = experiment_robot_dims(load_experiment(robot))
-            robot = f"{bot.name} ({robot})"
-        else:
-            bot, dims = robot_dims(robot)
-        values = parse_sets(sets, dims, robot)
+        info = workflows.describe(robot, set_values(sets))
     except UserError as exc:
         fail(exc)
-    info = {"robot": robot, **_described(bot, dims, values)}
     if as_json:
         typer.echo(json.dumps(info, indent=2))
     else:
         _print_description(info)
-
-
-def _described(bot, dims, values: dict) -> dict:
-    """``legforge.sim.factory.describe`` of the design ``values`` (nominal where not given)."""
-    import numpy as np
-
-    from legforge.sim.factory import ModelFactory
-    from legforge.sim.factory import describe as describe_model
-    from legforge.sim.gait import LegGeometry
-
-    factory = ModelFactory(bot, dims, ground=None)
-    design = np.array([values.get(d.name, d.nominal) for d in dims])
-    model = factory.model(design)
-    pose = bot.default_joint_pos().reshape(1, len(bot.legs), 3)
-    foot_radius = float(model.geom_size[model.geom(bot.legs[0].foot_geom).id, 0])
-    geometry = LegGeometry.from_models([model], bot.legs)
-    height = float(geometry.standing_height(pose, foot_radius)[0])
-    return {
-        "design": dict(zip([d.name for d in dims], design.tolist(), strict=True)),
-        **describe_model(model, bot, standing_height_m=height),
-    }
 
 
 def _print_description(info: dict) -> None:
@@ -217,11 +173,26 @@ bench_app = typer.Typer(help="Benchmarks (medians of repeats, ratios from the sa
 app.add_typer(bench_app, name="bench")
 
 
+def set_values(sets: list[str]) -> dict[str, float]:
+    """``--set NAME=VALUE`` options as a design ``{name: value}`` (checked against the
+    robot's design space where it is used)."""
+    design = {}
+    for item in sets:
+        name, sep, raw = item.partition("=")
+        if not sep:
+            raise UserError(f"--set {item!r}: write NAME=VALUE, e.g. thigh_length_scale=1.2")
+        try:
+            design[name.strip()] = float(raw)
+        except ValueError:
+            raise UserError(f"--set {name.strip()}={raw}: the value must be a number") from None
+    return design
+
+
 def experiment_file(file: Path):
-    from legforge.config.loader import load_experiment
+    from legforge import workflows
 
     try:
-        return load_experiment(file)
+        return workflows.load_experiment(file)
     except UserError as exc:
         fail(exc)
 
@@ -232,6 +203,8 @@ def _register() -> None:
 
 
 def main() -> None:
+    # from here on (this process is the command line) errors name options by their flags
+    spell_options(flag, lambda name, value: f"{flag(name)} {value}")
     _register()
     try:
         app()

@@ -22,7 +22,6 @@ def bench_env_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """BatchEnv steps/s with random actions vs the raw physics rate of the same batch."""
-    from legforge.bench.speed import bench_env
 
     def show(row):
         if not as_json:
@@ -33,7 +32,8 @@ def bench_env_cmd(
             )
 
     try:
-        result = bench_env(
+        result = _api().bench(
+            "env",
             robot,
             terrain,
             tuple(int(s) for s in sims.split(",")),
@@ -64,13 +64,11 @@ def bench_train_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """Training samples/s (naive, meta) split into sim / policy / update; one adaptation's time."""
-    from legforge.bench.speed import bench_train
-    from legforge.config.schema import experiment_model
 
     if file is not None:
         exp = experiment_file(file)
     else:
-        exp = experiment_model().model_validate(
+        exp = _api().load_experiment(
             {
                 "robot": {
                     "type": "custom_quadruped",
@@ -90,7 +88,7 @@ def bench_train_cmd(
             )
 
     try:
-        result = bench_train(exp, iterations, repeats, progress=show)
+        result = _api().bench("train", exp, iterations, repeats, progress=show)
     except UserError as exc:
         fail(exc)
     if as_json:
@@ -104,6 +102,13 @@ def bench_train_cmd(
         f"one adaptation (U={a['updates']}, T={a['steps_per_env']}, N={a['num_envs']}): "
         f"{a['wall_s']:.1f} s"
     )
+
+
+def _api():
+    """The Python API (``legforge.workflows``), loaded when a benchmark runs."""
+    from legforge import workflows
+
+    return workflows
 
 
 _FORMS = {"batched": True, "sequential": False, "auto": "auto"}
@@ -149,7 +154,6 @@ def bench_optimize_cmd(
 ):
     """Wall time per candidate (sim / policy / PPO update), floor, full-run extrapolation;
     with --updates / --precisions one generation per combination, the same designs."""
-    from legforge.bench.speed import bench_optimize
 
     exp = experiment_file(file)
     try:
@@ -163,7 +167,7 @@ def bench_optimize_cmd(
                     highlight=False,
                 )
 
-        r = bench_optimize(exp, policy, population, generations, show, variants)
+        r = _api().bench("optimize", exp, policy, population, generations, show, variants)
     except UserError as exc:
         fail(exc)
     if as_json:
@@ -201,7 +205,6 @@ def bench_executors_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """A generation on local, process and ray executors: time, overhead, same costs."""
-    from legforge.bench.speed import bench_executors
 
     exp = experiment_file(file)
 
@@ -214,7 +217,8 @@ def bench_executors_cmd(
             )
 
     try:
-        r = bench_executors(
+        r = _api().bench(
+            "executors",
             exp,
             policy,
             population,
@@ -258,7 +262,6 @@ def bench_learn_cmd(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """A training recipe's learning curve: tracking errors and falls against samples and time."""
-    from legforge.bench.learn import bench_learn
 
     exp = experiment_file(file)
     if samples < 1 or points < 1 or episodes < 1 or seconds <= 0:
@@ -276,7 +279,9 @@ def bench_learn_cmd(
             )
 
     try:
-        result = bench_learn(exp, samples, points, episodes, seconds, png, out, progress=show)
+        result = _api().bench(
+            "learn", exp, samples, points, episodes, seconds, png, out, progress=show
+        )
     except UserError as exc:
         fail(exc)
     if as_json:
@@ -308,8 +313,6 @@ def bench_numerics_cmd(
 ):
     """Speed and costs of the numeric paths (kernels pinned to AVX2 or native; fp32 or
     bf16 adaptation), each in its own process, on the same designs and seed."""
-    from legforge.bench.numerics import bench_numerics
-    from legforge.runs.provenance import cpu_model
 
     experiment_file(file)  # a clear error for a bad file, before any process starts
 
@@ -319,13 +322,13 @@ def bench_numerics_cmd(
 
     try:
         chosen = tuple(p.strip() for p in paths.split(",") if p.strip())
-        result = bench_numerics(file, policy, population, repeats, chosen, show)
+        result = _api().bench("numerics", file, policy, population, repeats, chosen, show)
     except UserError as exc:
         fail(exc)
     if as_json:
         typer.echo(json.dumps(result, indent=2))
         return
-    console.print(f"on {cpu_model()}, {population} candidates, median of {repeats}:")
+    console.print(f"on {_api().cpu()}, {population} candidates, median of {repeats}:")
     for row in result["paths"]:
         same = "repeatable" if row["repeatable"] else "NOT repeatable"
         console.print(

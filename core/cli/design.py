@@ -94,30 +94,29 @@ def _print_verdict(summary: dict) -> None:
 
 
 def _optimize(file: Path, policy, out, resume) -> tuple[Path, dict]:
+    from legforge import workflows
     from legforge.cli.live import OptimizeView
-    from legforge.design.optimization import optimize as run_optimize
-    from legforge.runs.folder import RunFolder
 
     exp = experiment_file(file)
-    run_dir = Path(resume) if resume else RunFolder.named(exp.output, file, "optimize", out).path
 
-    def started() -> None:  # after every check that can refuse the run
+    def started(run_dir) -> None:  # after every check that can refuse the run
         target = " and ".join(exp.objective_names)
         console.print(f"optimising {exp.robot.type} for {target}; run folder {run_dir}")
 
     try:
         with OptimizeView(console, exp.design_names, exp.objective_names[0]) as view:
-            summary = run_optimize(
+            summary = workflows.optimize(
                 exp,
-                run_dir,
+                out=resume or out,
                 policy=policy,
                 resume=resume is not None,
                 progress=view.update,
                 started=started,
+                source=file,
             )
     except UserError as exc:
         fail(exc)
-    return run_dir, summary
+    return Path(summary["run_dir"]), {**summary, "evaluations": len(summary["evaluations"])}
 
 
 @app.command()
@@ -143,9 +142,7 @@ def costmap(
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
 ):
     """Score every design of a grid for several objectives in one batch evaluation."""
-    from legforge.design.costmap import costmap as run_costmap
-    from legforge.design.report import report as make_report
-    from legforge.runs.folder import RunFolder
+    from legforge import workflows
 
     exp = experiment_file(file)
     try:
@@ -153,22 +150,18 @@ def costmap(
         size = (int(nx), int(ny))
     except ValueError:
         fail(UserError(f"--grid {grid}: write NxM, e.g. 12x12."))
-    run_dir = RunFolder.named(exp.output, file, "costmap", out).path
     names = [n.strip() for n in objectives.split(",") if n.strip()]
     try:
-        from legforge.api.registry import get_registry
-
-        for n in names:
-            get_registry().get("objectives", n)
-        data = run_costmap(
+        data = workflows.costmap(
             exp,
-            run_dir,
             size,
-            policy=policy,
             objectives=names,
+            out=out,
+            policy=policy,
             progress=lambda d, t: console.print(f"{d}/{t} designs scored"),
+            source=file,
         )
-        result = make_report(run_dir)
+        result = workflows.report(data["run_dir"])
     except UserError as exc:
         fail(exc)
     for name in data["objectives"]:
@@ -198,10 +191,10 @@ def report(
     costmap_dir: Path = typer.Option(None, "--costmap", help="A costmap run to draw under."),
 ):
     """Tables and plots from a run folder."""
-    from legforge.design.report import report as make_report
+    from legforge import workflows
 
     try:
-        result = make_report(run_dir, costmap_dir)
+        result = workflows.report(run_dir, costmap_dir)
     except UserError as exc:
         fail(exc)
     if result["summary"]:
@@ -214,11 +207,8 @@ def report(
                 str(i), *(f"{v:.3f}" for v in r["design"]), f"{r['cost']:.4g}", str(r["generation"])
             )
         console.print(table)
-    verified = Path(run_dir).expanduser() / "verify.json"
-    if verified.exists():
-        import json
-
-        _print_verify(json.loads(verified.read_text()))
+    if result["verify"]:
+        _print_verify(result["verify"])
     _print_provenance(result["provenance"])
     console.print(f"plots: {', '.join(result['plots'])}")
 
@@ -296,8 +286,6 @@ def _print_verify(v: dict) -> None:
 
 def _print_provenance(record: dict | None) -> None:
     """Where the run was computed (run.json), and every resume that computed differently."""
-    from legforge.runs.provenance import differences
-
     if not record or not record.get("started"):
         console.print("computed on: not recorded (the run predates run.json)")
         return
@@ -312,8 +300,7 @@ def _print_provenance(record: dict | None) -> None:
         highlight=False,
     )
     for i, later in enumerate(record.get("resumed") or [], 1):
-        diff = differences(p, later)
-        said = "; ".join(diff) if diff else "same numeric path"
+        said = "; ".join(later["differences"]) or "same numeric path"
         console.print(f"resume {i} on {later['cpu']}: {said}", highlight=False)
 
 
@@ -324,11 +311,11 @@ def run(
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
 ):
     """Optimise, make the report, print the summary."""
-    from legforge.design.report import report as make_report
+    from legforge import workflows
 
     run_dir, summary = _optimize(file, policy, out, None)
     try:
-        result = make_report(run_dir)
+        result = workflows.report(run_dir)
     except UserError as exc:
         fail(exc)
     _print_summary(summary, run_dir)

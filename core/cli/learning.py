@@ -9,7 +9,7 @@ import typer
 from rich.table import Table
 
 from legforge.api.errors import UserError
-from legforge.cli import app, console, experiment_file, fail
+from legforge.cli import app, console, experiment_file, fail, set_values
 
 
 @app.command()
@@ -31,31 +31,31 @@ def train(
     ),
 ):
     """Train a policy (PPO from rsl-rl; first-order MAML for fomaml), checkpointing as it goes."""
+    from legforge import workflows
     from legforge.cli.live import TrainingView
-    from legforge.config.overrides import apply_training_options, set_values
-    from legforge.learn.training import open_run
-    from legforge.learn.training import train as run_training
 
     exp = experiment_file(file)
+
+    def started(run_dir, algorithm) -> None:
+        console.print(f"training [bold]{algorithm}[/] policy, run folder {run_dir}")
+
     try:
-        exp = apply_training_options(
-            exp,
-            mode=mode,
-            iterations=iterations,
-            init_policy=init_policy,
-            design=set_values(sets),
-        )
-        run_dir, payload = open_run(exp, file, out, resume)
-        algorithm = exp.training.type
-
-        def started() -> None:
-            console.print(f"training [bold]{algorithm}[/] policy, run folder {run_dir}")
-
-        with TrainingView(console, algorithm) as view:
-            last = run_training(exp, run_dir, resume=payload, progress=view.update, started=started)
+        with TrainingView(console, mode or exp.training.type) as view:
+            result = workflows.train(
+                exp,
+                out=out,
+                mode=mode,
+                iterations=iterations,
+                init_policy=init_policy,
+                design=set_values(sets),
+                resume=resume,
+                progress=view.update,
+                started=started,
+                source=file,
+            )
     except UserError as exc:
         fail(exc)
-    console.print(f"done: {last}")
+    console.print(f"done: {result['checkpoint']}")
 
 
 @app.command()
@@ -76,12 +76,19 @@ def evaluate(
     as_json: bool = typer.Option(False, "--json", help="Print JSON."),
 ):
     """Reward, velocity tracking error and fall rate of a policy on one design."""
-    from legforge.config.overrides import set_values
-    from legforge.learn.evaluation import evaluate_command
+    from legforge import workflows
 
     try:
-        result = evaluate_command(
-            policy, robot, set_values(sets), terrain, adapt, episodes, seconds, seed, generator
+        result = workflows.evaluate(
+            policy,
+            set_values(sets),
+            terrain=terrain,
+            adapt=adapt,
+            episodes=episodes,
+            seconds=seconds,
+            seed=seed,
+            robot=robot,
+            generator=generator,
         )
     except UserError as exc:
         fail(exc)
@@ -131,23 +138,11 @@ def compare(
 ):
     """Meta vs naive (before and after adaptation) on a grid or drawn designs; meta vs
     specialised. compare.json is written after every seed."""
-    from legforge.config.overrides import override, with_terrain
-    from legforge.design.compare import run_compare
-    from legforge.runs.folder import RunFolder
+    from legforge import workflows
 
     exp = experiment_file(file)
-    options = {"grid": grid, "designs": designs, "episodes": episodes, "seeds": seeds}
-    given = {k: v for k, v in options.items() if v is not None}
-    try:
-        if given:
-            where = " ".join(f"--{k} {v}" for k, v in given.items())
-            exp = override(exp, {"compare": given}, where)
-        exp = with_terrain(exp, terrain)
-    except UserError as exc:
-        fail(exc)
     if resume is not None and out is not None and out != resume:
         fail(UserError(f"compare: --out {out} and --resume {resume} name two folders; give one."))
-    out = resume or RunFolder.named(exp.output, file, "compare", out).path
 
     def show(i, n, seed, row):
         if as_json:
@@ -161,13 +156,24 @@ def compare(
         )
 
     try:
-        result = run_compare(exp, out, progress=show, resume=resume is not None)
+        result = workflows.compare(
+            exp,
+            out=resume or out,
+            resume=resume is not None,
+            terrain=terrain,
+            progress=show,
+            source=file,
+            grid=grid,
+            designs=designs,
+            episodes=episodes,
+            seeds=seeds,
+        )
     except UserError as exc:
         fail(exc)
     if as_json:
-        print(json.dumps(result, indent=2))
+        print(json.dumps({k: v for k, v in result.items() if k != "run_dir"}, indent=2))
     else:
-        _print_compare(result, out)
+        _print_compare(result, result["run_dir"])
 
 
 def _design_text(values) -> str:
@@ -232,39 +238,26 @@ def render(
 ):
     """Render a clip of a design walking (offscreen, MuJoCo with EGL): a tracking camera,
     the command and the actual velocity on each frame."""
-    from legforge.learn.policy import load_policy
-    from legforge.learn.render import render_clip
-    from legforge.runs.folder import RunFolder
+    from legforge import workflows
 
     try:
-        summary = None
-        if run is not None:
-            summary = RunFolder(run).read_json("summary.json")
-            if summary is None:
-                raise UserError(f"--run {run}: no summary.json there; is the run finished?")
-            policy = policy or summary["policy"]
-        if policy is None:
-            raise UserError("give --policy (or --run DIR, which names its policy).")
-        pol = load_policy(policy)
-        if robot is not None and robot != pol.experiment.robot.type:
-            raise UserError(f"--robot {robot}: the policy is for '{pol.experiment.robot.type}'.")
-        designs, labels = _clip_designs(pol, summary, sets)
-        path = render_clip(
-            pol,
-            designs,
+        result = workflows.render(
             out,
+            policy,
+            run=run,
+            design=set_values(sets),
+            robot=robot,
+            terrain=terrain,
             seconds=seconds,
-            command=(speed, 0.0, 0.0),
+            speed=speed,
             width=width,
             height=height,
             fps=fps,
-            terrain=terrain,
-            labels=labels,
         )
     except UserError as exc:
         fail(exc)
-    which = " (left: nominal, right: best design)" if summary is not None else ""
-    console.print(f"wrote {path}{which}")
+    which = " (left: nominal, right: best design)" if result["side_by_side"] else ""
+    console.print(f"wrote {result['out']}{which}")
 
 
 @app.command()
@@ -278,11 +271,7 @@ def export(
     from legforge import workflows
 
     try:
-        design = {}
-        for item in sets:
-            name, _, value = item.partition("=")
-            design[name.strip()] = value
-        sidecar = workflows.export(policy, out, design, adapt)
+        sidecar = workflows.export(policy, out, set_values(sets), adapt)
     except UserError as exc:
         fail(exc)
     where = ", ".join(f"{k} = {v:g}" for k, v in sidecar["design"].items())
@@ -316,17 +305,3 @@ def average(
         f"{min(its)} to {max(its)})",
         highlight=False,
     )
-
-
-def _clip_designs(pol, summary: dict | None, sets: list[str]) -> tuple[list, list | None]:
-    """The designs a clip shows, with their labels: a run's nominal and best side by side,
-    or the one design ``--set`` gives."""
-    from legforge.config.overrides import parse_sets
-    from legforge.learn.policy import design_with
-    from legforge.sim.builders import design_dims
-
-    dims = design_dims(pol.experiment)
-    if summary is None:
-        return [design_with(dims, parse_sets(sets, dims, pol.experiment.robot.type))], None
-    designs = [design_with(dims, summary[k]) for k in ("nominal_design", "best_design")]
-    return designs, ["nominal design", "best design"]

@@ -20,13 +20,13 @@ def policies(
     ),
 ):
     """The shipped policies: what each is for, how it was made and how well it does."""
-    from legforge.learn.cards import describe, markdown_table, shipped_names
+    from legforge import workflows
 
     try:
         if markdown:
-            typer.echo(markdown_table(), nl=False)
+            typer.echo(workflows.policies_table(), nl=False)
             return
-        cards = [describe(name)] if name else [describe(n) for n in shipped_names()]
+        cards = [workflows.policies(name)] if name else workflows.policies()
     except UserError as exc:
         fail(exc)
     if as_json:
@@ -36,7 +36,7 @@ def policies(
     else:
         table = Table("policy", "role", "robot", "design", "terrains", "samples", "twin")
         for column in (table.columns[0], table.columns[-1]):  # names whole, never cut
-            column.no_wrap, column.min_width = True, max(len(n) for n in shipped_names())
+            column.no_wrap, column.min_width = True, max(len(c["name"]) for c in cards)
         for c in cards:
             table.add_row(
                 c["name"],

@@ -31,32 +31,32 @@ def reproduce(
 ):
     """Run every file of a folder (cost maps per terrain, every optimisation), skipping what
     is finished and resuming what was killed; writes reproduce.md and reproduce.json."""
-    from legforge.design.reproduce import plan, run_matrix, table
+    from legforge import workflows
 
     def progress(i, total, job, done):
         state = "done" if done else "running"
         console.print(f"[{i + 1}/{total}] {job.kind} {job.name}: {state}", highlight=False)
 
     try:
-        jobs = plan(
+        result = workflows.reproduce(
             directory,
+            out,
             budget=budget,
             seeds=seeds,
+            grid=grid,
             only=only,
             maps=maps,
             runs=runs,
             unadapted=unadapted,
+            dry_run=dry_run,
+            progress=progress,
         )
-        if dry_run:
-            root = out.expanduser()
-            for job in jobs:
-                folder = root / ("maps" if job.kind == "map" else "runs") / job.name
-                mark = "costmap.json" if job.kind == "map" else "summary.json"
-                said = "done" if (folder / mark).exists() else "to run"
-                console.print(f"{job.kind} {job.name}: {said}", highlight=False)
-            return
-        result = run_matrix(jobs, out, grid=grid, progress=progress)
     except UserError as exc:
         fail(exc)
-    console.print(table(result), highlight=False)
+    if dry_run:
+        for job in result["jobs"]:
+            said = "done" if job["done"] else "to run"
+            console.print(f"{job['kind']} {job['name']}: {said}", highlight=False)
+        return
+    console.print(result["table"], highlight=False)
     console.print(f"table and results in {out.expanduser()} (reproduce.md, reproduce.json)")

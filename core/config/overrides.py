@@ -70,37 +70,12 @@ def with_algorithm(exp: Experiment, name: str) -> Experiment:
     return experiment_model(exp.registry).model_validate(data)
 
 
-def parse_sets(sets: list[str], dims, robot_name: str) -> dict[str, float]:
-    """``NAME=VALUE`` pairs for a robot's design parameters (``dims``: objects with ``name``,
-    ``low``, ``high``, ``nominal``), checked against the bounds."""
-    return checked_design(set_values(sets), dims, robot_name)
-
-
-def set_values(sets: list[str]) -> dict[str, float]:
-    """``NAME=VALUE`` pairs as a design ``{name: value}``, unchecked against a robot."""
-    values = {}
-    for item in sets:
-        name, sep, raw = item.partition("=")
-        name = name.strip()
-        if not sep:
-            raise UserError(
-                f"{given('sets', repr(item))}: write NAME=VALUE, e.g. thigh_length_scale=1.2"
-            )
-        try:
-            values[name] = float(raw)
-        except ValueError:
-            raise UserError(
-                f"{given('sets', f'{name}={raw}')}: the value must be a number"
-            ) from None
-    return values
-
-
 def checked_design(
-    values: dict[str, float], dims, robot_name: str, where: str = "sets"
+    values: dict[str, float], dims, robot_name: str, where: str = "design_values"
 ) -> dict[str, float]:
     """A design ``{name: value}`` (some of ``dims``' parameters; the others stay nominal),
     each name the robot's and each value within its bounds; ``where``: the option that
-    gave it, named in errors (``sets``: NAME=VALUE strings; ``design_values``: a mapping)."""
+    gave it, named in errors."""
     by_name = {d.name: d for d in dims}
     for name, value in values.items():
         if name not in by_name:
@@ -120,7 +95,9 @@ def checked_design(
     return {name: float(value) for name, value in values.items()}
 
 
-def with_nominal(exp: Experiment, values: dict[str, float], where: str = "sets") -> Experiment:
+def with_nominal(
+    exp: Experiment, values: dict[str, float], where: str = "design_values"
+) -> Experiment:
     """The nominal design moved to ``values`` ``{name: value}`` (the design a specialised
     policy trains on); ``where``: the option that gave them."""
     if not values:

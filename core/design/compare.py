@@ -20,13 +20,14 @@ import numpy as np
 from scipy import stats
 
 from legforge import numerics
+from legforge.api import from_uniform
 from legforge.api.errors import UserError, given, option
 from legforge.config.schema import Experiment
 from legforge.learn.adaptation import Adapter, evaluate_policy
 from legforge.learn.policy import load_policy, resolve, simulated
 from legforge.learn.ppo import Learner, resolve_device
 from legforge.runs.atomic import atomic_write_bytes
-from legforge.runs.folder import RunFolder
+from legforge.runs.folder import RunFolder, differing_sections
 from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
@@ -107,7 +108,7 @@ def compared_designs(dims, cfg, seed: int) -> tuple[list | None, list[np.ndarray
     if cfg.designs is not None:
         unit = stats.qmc.LatinHypercube(d=len(dims), seed=seed).random(cfg.designs)
         low, high = np.array([d.low for d in dims]), np.array([d.high for d in dims])
-        return None, list(low + unit * (high - low))
+        return None, list(from_uniform(unit, low, high))
     if len(dims) != 2:
         raise UserError(
             f"compare: the grid covers 2-D design spaces; this one has {len(dims)} "
@@ -250,7 +251,7 @@ def kept_seeds(path: Path, settings: dict, seeds, scores, spec_scores) -> list:
         )
     stored = json.loads(path.read_text())
     theirs = stored.get("settings", {})
-    differ = sorted(k for k in settings.keys() | theirs.keys() if settings.get(k) != theirs.get(k))
+    differ = differing_sections(theirs, settings)
     if differ:
         raise UserError(
             f"compare {option('resume')}: {path} was made under other settings "

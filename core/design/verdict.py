@@ -15,8 +15,8 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats
 
+from legforge.api import to_unit
 from legforge.design.generation import WORST_COST
-from legforge.sim.factory import to_unit
 
 SEED_OFFSET = 10_000  # verification seeds: seed + 10_000 + 2k (a scoring uses seed and seed + 1)
 DISTINCT = 0.1  # a runner-up lies at least this far from the best in some coordinate of the

@@ -13,12 +13,8 @@ from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
 
-def evaluate_command(
-    policy_name, robot, design: dict, terrain, adapt, episodes, seconds, seed, generator=None,
-    where: str = "sets",
-) -> dict:  # fmt: skip
-    """``legforge evaluate``: ``design`` ``{name: value}`` (the others nominal; ``where``
-    names it in errors)."""
+def _what_walks(policy_name, robot, terrain, adapt, episodes, seconds, generator):
+    """The policy (None: the generator alone) and the experiment it walks under, checked."""
     if (policy_name is None) == (generator is None):
         raise UserError(
             f"evaluate: give either {option('policy')} P or {option('generator')} FILE, not both."
@@ -47,6 +43,16 @@ def evaluate_command(
             f"{given('episodes', episodes)}, {given('seconds', seconds)}: give at least 1 "
             "episode and a positive length."
         )
+    return policy, exp
+
+
+def evaluate_command(
+    policy_name, robot, design: dict, terrain, adapt, episodes, seconds, seed, generator=None,
+    where: str = "design_values",
+) -> dict:  # fmt: skip
+    """``legforge evaluate``: ``design`` ``{name: value}`` (the others nominal; ``where``
+    names it in errors)."""
+    policy, exp = _what_walks(policy_name, robot, terrain, adapt, episodes, seconds, generator)
     factory = model_factory(exp)
     design = design_with(factory.dims, checked_design(design, factory.dims, exp.robot.type, where))
     device = resolve_device(exp.training.device)

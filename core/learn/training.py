@@ -18,6 +18,7 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
+from legforge.api import from_uniform
 from legforge.api.errors import UserError, given, option
 from legforge.api.learning import Stats
 from legforge.api.registry import get_registry
@@ -25,7 +26,7 @@ from legforge.config.schema import Experiment, experiment_model
 from legforge.learn.adaptation import adapt_together, prepare
 from legforge.learn.checkpoints import load_checkpoint, save_checkpoint
 from legforge.learn.ppo import Learner, resolve_device
-from legforge.runs.folder import RunFolder
+from legforge.runs.folder import RunFolder, differing_sections
 from legforge.sim.builders import model_factory, training_terrains
 from legforge.sim.env import BatchEnv
 from legforge.sim.observations import TERRAIN_SCAN_SIZE
@@ -53,7 +54,7 @@ def designs_at(factory, u: np.ndarray) -> np.ndarray:
     """The designs at uniforms ``u (n, D)`` in [0, 1) of the design space's box."""
     low = np.array([d.low for d in factory.dims])
     high = np.array([d.high for d in factory.dims])
-    return low + u * (high - low)
+    return from_uniform(u, low, high)
 
 
 class TrainingRun:
@@ -273,18 +274,16 @@ def open_run(
         raise UserError(
             f"{given('resume', folder.path)}: that run trains with '{stored.training.type}', "
             f"not '{exp.training.type}'; resume with {given('mode', stored.training.type)} "
-            "(or the file's "
-            "training.type)."
+            "(or the file's training.type)."
         )
     saved = _identity(stored.model_dump(mode="json")) if stored is not None else None
-    now = _identity(exp.model_dump(mode="json"))
-    if saved != now:
-        saved = saved or {}
-        diff = sorted(k for k in set(saved) | set(now) if saved.get(k) != now.get(k))
+    diff = differing_sections(saved, _identity(exp.model_dump(mode="json")))
+    if diff:
         raise UserError(
             f"{given('resume', folder.path)}: the run was made from a different experiment "
             f"(sections that differ: {', '.join(diff)}). Resume with the same file and "
-            f"{option('sets')} and {option('mode')} options, or with {folder.path / 'config.yaml'}."
+            f"{option('design_values')} and {option('mode')} options, or with "
+            f"{folder.path / 'config.yaml'}."
         )
     return folder.path, payload
 

@@ -24,6 +24,17 @@ from legforge.runs import provenance
 from legforge.runs.atomic import atomic_write_bytes
 
 
+def differing_sections(saved: dict | None, *now: dict) -> list[str]:
+    """The rule every resume follows: the sections (top-level keys) in which ``saved``, what
+    a run was started with, differs from what is given ``now`` (the first of them; the
+    others are the same thing as older legforge versions wrote it); ``[]`` where ``saved``
+    equals one of them. A run whose record is unreadable (``None``) differs everywhere."""
+    if saved is not None and any(saved == n for n in now):
+        return []
+    saved, first = saved or {}, now[0]
+    return sorted(k for k in set(saved) | set(first) if saved.get(k) != first.get(k))
+
+
 class RunFolder:
     def __init__(self, path: Path):
         self.path = Path(path).expanduser()
@@ -160,8 +171,8 @@ class RunFolder:
             )
         if "backend" not in saved:  # recorded before backends were plugins: the default's
             saved["backend"] = {"type": DEFAULT_BACKEND}
-        if saved != config and saved != before:
-            keys = sorted(k for k in set(saved) | set(config) if saved.get(k) != config.get(k))
+        keys = differing_sections(saved, config, *([before] if before is not None else []))
+        if keys:
             raise UserError(
                 f"{given('resume', self.path)}: the run was made from a different experiment "
                 f"(sections that differ: {', '.join(keys)}). Resume with the file it was made "

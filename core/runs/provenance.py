@@ -14,7 +14,7 @@ import warnings
 from importlib import metadata
 
 from legforge import numerics
-from legforge.api.errors import given
+from legforge.api.errors import NumericPathWarning, given
 
 # The CPU features that decide which kernels a library may pick.
 ISA_FLAGS = (
@@ -41,10 +41,6 @@ NUMERIC_PATH = (
     "scoring_torch_threads",
     *(f"version:{p}" for p in PACKAGES),
 )
-
-
-class NumericPathWarning(UserWarning):
-    """A run resumed where it computes differently from where it started."""
 
 
 def cpu_model() -> str:

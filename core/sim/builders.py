@@ -89,3 +89,24 @@ def design_constraints(exp: Experiment, registry: Registry | None = None):
     robot = registry.create("robots", exp.robot)
     factory = ModelFactory(robot, design_dims(exp, registry), ground=None)
     return DesignConstraints(factory, [registry.create("constraints", c) for c in exp.constraints])
+
+
+def described(bot, dims, values: dict) -> dict:
+    """``legforge.sim.factory.describe`` of the design ``values`` ``{name: value}``
+    (nominal where not given), with its standing height and the design by name."""
+    import numpy as np
+
+    from legforge.sim.factory import describe
+    from legforge.sim.gait import LegGeometry
+
+    factory = ModelFactory(bot, dims, ground=None)
+    design = np.array([values.get(d.name, d.nominal) for d in dims])
+    model = factory.model(design)
+    pose = bot.default_joint_pos().reshape(1, len(bot.legs), 3)
+    foot_radius = float(model.geom_size[model.geom(bot.legs[0].foot_geom).id, 0])
+    geometry = LegGeometry.from_models([model], bot.legs)
+    height = float(geometry.standing_height(pose, foot_radius)[0])
+    return {
+        "design": dict(zip([d.name for d in dims], design.tolist(), strict=True)),
+        **describe(model, bot, standing_height_m=height),
+    }

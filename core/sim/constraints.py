@@ -13,7 +13,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from legforge.api import BuiltDesign
+from legforge.api import BuiltDesign, from_uniform
 from legforge.api.constraints import INFEASIBLE_COST
 from legforge.api.errors import UserError
 from legforge.sim.factory import ModelFactory
@@ -144,7 +144,7 @@ class DesignConstraints:
                 if d.choices:
                     point.append(d.choices[min(int(x * len(d.choices)), len(d.choices) - 1)])
                 else:
-                    point.append(d.low + x * (d.high - d.low))
+                    point.append(from_uniform(x, d.low, d.high))
             points.append(np.array(point))
         best: dict[str, tuple[float, np.ndarray]] = {}
         for p in points:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from legforge.api import DesignParameter, Robot, leg_frames
+from legforge.api import DesignParameter, Robot, leg_frames, to_unit
 from legforge.api.errors import UserError
 from legforge.sim.terrain_field import TerrainField
 
@@ -36,12 +36,6 @@ class DesignDim:
 
     def to_unit(self, value: float) -> float:
         return to_unit(value, *(self.observed or (self.low, self.high)))
-
-
-def to_unit(value, low, high):
-    """``value`` in the box [low, high] mapped to [-1, 1] (arrays elementwise): how a policy
-    observes a design, and the distance between designs is measured."""
-    return 2.0 * (value - low) / (high - low) - 1.0
 
 
 class ModelFactory:

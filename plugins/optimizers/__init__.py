@@ -22,7 +22,7 @@ import numpy as np
 from pydantic import Field
 
 from legforge import hookimpl
-from legforge.api import INFEASIBLE_COST, Optimizer, OptimizerConfig
+from legforge.api import INFEASIBLE_COST, Optimizer, OptimizerConfig, from_unit, to_unit
 
 RESAMPLES = 50  # proposals drawn per slot, at most, before an infeasible one is handed out
 REPAIR_STEPS = 20  # bisection steps of a repair: to 1e-6 of the segment
@@ -80,10 +80,10 @@ class _Nevergrad(Optimizer):
         return design
 
     def _to_unit(self, x):
-        return 2.0 * (np.asarray(x, float) - self.low) / (self.high - self.low) - 1.0
+        return to_unit(np.asarray(x, float), self.low, self.high)
 
     def _from_unit(self, u):
-        return self.low + (np.clip(u, -1.0, 1.0) + 1.0) * 0.5 * (self.high - self.low)
+        return from_unit(u, self.low, self.high)
 
     def ask(self):
         self._asked, self._discarded, designs = [], [], []
