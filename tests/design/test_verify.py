@@ -2,12 +2,27 @@
 both scored on fresh seeds; resumable, and refused on a folder that holds no optimum."""
 
 import json
+import re
 
 import yaml
 
 from legforge.design.verdict import verify_seeds
 
-from ..conftest import TRAIN, run_cli
+from ..conftest import ROOT, TRAIN, run_cli
+
+
+def _form(text: str) -> str:
+    """A verify line with its numbers blanked and its closing verdict in one of its two
+    wordings."""
+    line = re.sub(r"-?\d+(\.\d+)?", "#", " ".join(text.split()))
+    line = re.sub(r"\bC_\w+", "COST", line)  # the README's run is C_v's, this one C_tau's
+    head, _, verdict = line.partition("): ")
+    head2, _, verdict = verdict.partition("): ")
+    said = {
+        "the optimum still wins with its own controller": "said",
+        "with its own controller the optimum's lead is not established": "said",
+    }
+    return f"{head}): {head2}): {said.get(verdict.strip(), verdict)}"
 
 
 def test_verify_fine_tunes_both_designs_and_reports_the_improvement(meta_policy, tmp_path):
@@ -30,6 +45,11 @@ def test_verify_fine_tunes_both_designs_and_reports_the_improvement(meta_policy,
         assert [d["nominal"] for d in config["robot"]["design"]] == design
         assert config["training"]["init_policy"] == str(meta_policy)
     assert "improvement" in r.stdout and "verify (" in r.stdout
+    # the README's verify output (a long run) has the form this one has, numbers aside
+    readme = (ROOT / "README.md").read_text()
+    shown = readme[readme.index("```\nverify (") + 4 :].split("```")[0]
+    printed = r.stdout[r.stdout.index("verify (") :].split("\nwritten to")[0]
+    assert _form(shown) == _form(printed)
     stamp = (run / "verify" / "best" / "checkpoints" / "last.pt").stat().st_mtime_ns
     r = run_cli("verify", run, "--iterations", 2, "--seeds", 2)  # finished: scored, not trained
     assert r.returncode == 0, r.stderr
