@@ -14,7 +14,7 @@ from ..conftest import ROOT, TRAIN, run_cli
 def _form(text: str) -> str:
     """A verify line with its numbers blanked and its closing verdict in one of its two
     wordings."""
-    line = re.sub(r"-?\d+(\.\d+)?", "#", " ".join(text.split()))
+    line = re.sub(r"-?\d+(\.\d+)?(e[+-]?\d+)?", "#", " ".join(text.split()))
     line = re.sub(r"\bC_\w+", "COST", line)  # the README's run is C_v's, this one C_tau's
     head, _, verdict = line.partition("): ")
     head2, _, verdict = verdict.partition("): ")
