@@ -98,6 +98,8 @@ optimizer:
   type: cmaes
 executor:
   type: local
+backend:
+  type: mujoco_batch
 constraints: []
 training:
   redraw: episode_end
