@@ -274,6 +274,15 @@ class TrainingAlgorithm(Plugin):
     def resumed(self, run: TrainingContext) -> None:  # noqa: B027 - optional hook
         """Carry on after a checkpoint was restored; the default does nothing."""
 
+    def state_dict(self) -> dict:
+        """What the algorithm has learned besides the weights (tensors, arrays, numbers),
+        saved in every checkpoint so that a resume goes on as if never stopped; the
+        default: nothing."""
+        return {}
+
+    def load_state_dict(self, state: dict) -> None:  # noqa: B027 - optional hook
+        """Take back what ``state_dict`` saved (``{}`` from a checkpoint that holds none)."""
+
     @abc.abstractmethod
     def iteration(self, run: TrainingContext) -> Stats:
         """One iteration (rollouts and updates); returns what it measured."""

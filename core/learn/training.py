@@ -137,6 +137,7 @@ class TrainingRun:
                 for d in self.factory.dims
             ],
             "terrain_level": torch.as_tensor(self.env.level),  # curriculum rows, per env
+            "algorithm_state": self.algorithm.state_dict(),
             # what a resume needs to go on bit for bit: every environment as it is now, the
             # observations the next rollout starts from, the (adaptive) Adam step
             "env": self.env.state_dict(),
@@ -181,6 +182,7 @@ class TrainingRun:
         self.learner.load({k: payload[k] for k in ("actor", "critic", "optimizer")})
         self.iteration, self.samples = int(payload["iteration"]), int(payload["samples"])
         self.rng.bit_generator.state = payload["rng"]["numpy"]
+        self.algorithm.load_state_dict(payload.get("algorithm_state", {}))
         if "env" in payload:  # the whole state: the run goes on as if never stopped
             self.env.load_state_dict(payload["env"])
             self.learner.obs = TensorDict(

@@ -28,6 +28,7 @@ from pydantic import Field
 
 from legforge import hookimpl
 from legforge.api import PluginConfig, Stats, TrainingAlgorithm, TrainingContext
+from legforge.plugins.trainers.replay import DesignReplay, fall_score
 
 
 class Specialised(TrainingAlgorithm):
@@ -82,13 +83,52 @@ class MetaConfig(PluginConfig):
     outer_step: float = Field(
         1.0, gt=0, description="Outer step size beta applied to the aggregated meta-gradient."
     )
+    design_sampling: Literal["uniform", "replay"] = Field(
+        "uniform",
+        description="Where each task's design comes from: uniform over the design space, or "
+        "replay: prioritised design replay (Jiang et al. 2021's level replay), which draws "
+        "designs the policy falls on more often (plugins/trainers/replay.py).",
+    )
+    replay_buffer: int = Field(32, ge=1, description="Designs the replay keeps, with scores.")
+    replay_probability: float = Field(
+        0.5, ge=0, le=1, description="Share of tasks replayed once the buffer is full."
+    )
+    replay_temperature: float = Field(
+        0.3, gt=0, description="Rank prioritisation temperature (lower: the worst designs more)."
+    )
 
 
-def meta_update(run: TrainingContext, meta: MetaConfig, task_step) -> Stats:
-    """One outer update: for each of M sampled designs, K inner PPO updates from theta (the
-    scoring's adaptation: a fresh Adam); ``task_step(theta, adapted) -> (start, end)`` says
-    which displacement of that task moves theta; theta += beta * mean(end - start).
-    Normaliser statistics are taken from the last task."""
+class MetaAlgorithm(TrainingAlgorithm):
+    """What the meta-learners share: their options and, with ``design_sampling: replay``,
+    the buffer of designs (checkpointed)."""
+
+    Config = MetaConfig
+
+    def __init__(self, config: MetaConfig):
+        super().__init__(config)
+        c = self.config
+        self.replay = (
+            DesignReplay(c.replay_buffer, c.replay_probability, c.replay_temperature)
+            if c.design_sampling == "replay"
+            else None
+        )
+
+    def state_dict(self) -> dict:
+        return {"replay": self.replay.state_dict()} if self.replay is not None else {}
+
+    def load_state_dict(self, state: dict) -> None:
+        if self.replay is not None:
+            self.replay.load_state_dict(state.get("replay", {}))
+
+
+def meta_update(
+    run: TrainingContext, meta: MetaConfig, task_step, replay: DesignReplay | None = None
+) -> Stats:
+    """One outer update: for each of M sampled designs (uniform, or drawn by ``replay``),
+    K inner PPO updates from theta (the scoring's adaptation: a fresh Adam);
+    ``task_step(theta, adapted) -> (start, end)`` says which displacement of that task
+    moves theta; theta += beta * mean(end - start). Normaliser statistics are taken from
+    the last task."""
     learner = run.learner
     theta = learner.state()
     names = learner.parameter_names()
@@ -97,9 +137,15 @@ def meta_update(run: TrainingContext, meta: MetaConfig, task_step) -> Stats:
         for part in ("actor", "critic")
     }
     total = Stats()
-    for design in run.sample_designs(meta.meta_batch):
-        for s in run.adapt(theta, design, meta.inner_steps, meta.inner_learning_rate):
+    designs, slots = run.sample_designs(meta.meta_batch), [-1] * meta.meta_batch
+    if replay is not None:
+        designs, slots = replay.draw(run.rng, designs)
+    for design, slot in zip(designs, slots, strict=True):
+        inner = run.adapt(theta, design, meta.inner_steps, meta.inner_learning_rate)
+        for s in inner:
             total.add(s)
+        if replay is not None:
+            replay.record(design, slot, fall_score(inner))
         start, end = task_step(theta, learner.state(), total)
         for part in ("actor", "critic"):
             for k in names[part]:
@@ -113,11 +159,10 @@ def meta_update(run: TrainingContext, meta: MetaConfig, task_step) -> Stats:
     return total
 
 
-class FOMAML(TrainingAlgorithm):
+class FOMAML(MetaAlgorithm):
     """First-order MAML (the paper's meta-learner): theta moves by the post-adaptation steps."""
 
     name = "fomaml"
-    Config = MetaConfig
     cuts_episodes = True  # each task resets every robot onto its design
 
     def iteration(self, run: TrainingContext) -> Stats:
@@ -129,19 +174,20 @@ class FOMAML(TrainingAlgorithm):
             total.add(learner.iteration())  # a fresh rollout with theta_i', one PPO step
             return adapted, learner.state()
 
-        total = meta_update(run, self.config, post_adaptation_step)
+        total = meta_update(run, self.config, post_adaptation_step, self.replay)
         return total.mean_over(self.config.meta_batch * (self.config.inner_steps + 1))
 
 
-class Reptile(TrainingAlgorithm):
+class Reptile(MetaAlgorithm):
     """Reptile: theta moves towards the weights K inner PPO updates adapt it to, per design."""
 
     name = "reptile"
-    Config = MetaConfig
     cuts_episodes = True
 
     def iteration(self, run: TrainingContext) -> Stats:
-        total = meta_update(run, self.config, lambda theta, adapted, total: (theta, adapted))
+        total = meta_update(
+            run, self.config, lambda theta, adapted, total: (theta, adapted), self.replay
+        )
         return total.mean_over(self.config.meta_batch * self.config.inner_steps)
 
 

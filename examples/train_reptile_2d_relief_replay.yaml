@@ -1,0 +1,37 @@
+# Stage 3 of the 2-D meta-policy that walks rough ground: the mean of stages 1 and 2
+# (examples/train_reptile_2d_relief.yaml, then _relief_steps.yaml; its weights are in
+# lab/custom_quadruped-2d-relief/) meta-fine-tuned 17 more outer updates (6.4M samples)
+# with each task's design drawn by prioritised design replay: half the tasks replay the
+# designs it fell on most (MODELS.md, "The 2-D meta-policy under the relief lift"). From
+# the repository root:
+#   legforge train examples/train_reptile_2d_relief_replay.yaml \
+#     --out ~/legforge-runs/meta-relief-replay/run
+robot:
+  type: custom_quadruped
+  kp_nm_rad: 300
+  kd_nms_rad: 6
+  design:
+    - type: thigh_length_scale
+    - type: shank_length_scale
+terrain: {type: flat}
+objective: {type: C_v}
+environment: {preset: stride, follow_ground: true, relief_lift: 0.75}
+training:
+  type: reptile
+  iterations: 17
+  num_envs: 300
+  steps_per_env: 50
+  checkpoint_every: 1
+  meta_batch: 5
+  inner_steps: 5
+  inner_learning_rate: 0.0005
+  design_sampling: replay
+  replay_buffer: 16
+  replay_probability: 0.5
+  terrains:
+    - {type: flat}
+    - {type: hills}
+    - {type: steps}
+    - {type: steps}
+  init_policy: lab/custom_quadruped-2d-relief/mean-both-stages.pt
+seed: 3
