@@ -74,9 +74,13 @@ def _print_verdict(summary: dict) -> None:
         said = (
             f"improvement {imp['mean']:.1f}% (95% interval {imp['low']:.1f}% to {imp['high']:.1f}%)"
         )
+    search = summary.get("protocol", {}).get("adaptation", {}).get("updates")
+    protocol = ""
+    if v.get("adaptation_updates", search) != search:  # the search's cheaper protocol, checked
+        protocol = f" with {v['adaptation_updates']} adaptation updates (the search's {search})"
     console.print(
-        f"verdict on {seeds} fresh seeds: {name} {v['best_mean']:.4g} against the nominal "
-        f"design's {v['nominal_mean']:.4g}, {said}"
+        f"verdict on {seeds} fresh seeds{protocol}: {name} {v['best_mean']:.4g} against the "
+        f"nominal design's {v['nominal_mean']:.4g}, {said}"
         + ("" if v["established"] else "; the improvement is not established"),
         highlight=False,
     )

@@ -136,6 +136,14 @@ class EvaluationConfig(Section):
     runners_up: int = Field(
         1, ge=0, description="Distinct next-best designs the verdict scores beside the best."
     )
+    verify_updates: int | None = Field(
+        None,
+        ge=0,
+        description="The adaptation updates the verdict's designs get (default: "
+        "adaptation.updates). A search scored without adaptation (adaptation.updates: 0, "
+        "two to four times faster, REPRODUCTION.md) is checked here under the paper's "
+        "adaptation: verify_updates: 5.",
+    )
 
 
 class CompareConfig(Section):

@@ -10,7 +10,7 @@ is lost; a generation cut by a kill evaluates only its missing candidates.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -136,7 +136,9 @@ def optimize(
     executor = _start(exp, setup)
     try:
         with folder.logging_to():
-            return _loop(exp, folder, optimizer, executor, pol, recorded, progress, constraints)
+            return _loop(
+                exp, folder, optimizer, (executor, setup), pol, recorded, progress, constraints
+            )
     except ReplayError:
         raise
     except UserError as exc:  # lost workers, a full disk: the run can go on from here
@@ -153,8 +155,11 @@ class ReplayError(UserError):
 
 
 def _loop(
-    exp: Experiment, folder, optimizer, executor, pol, recorded, progress, constraints
+    exp: Experiment, folder, optimizer, workers, pol, recorded, progress, constraints
 ) -> dict:
+    """The generations (each replayed from the run folder where recorded), the summary and
+    the verdict; ``workers``: the executor and the setup it was started with."""
+    executor, setup = workers
     start = time.perf_counter()
     generations = exp.optimizer.generations
     history: list[dict] = []
@@ -206,7 +211,7 @@ def _loop(
             )
     summary = _summary(exp, folder, executor, history, pol, constraints)
     if exp.evaluation.verify_seeds:
-        summary["verdict"] = _verdict(exp, folder, executor, summary, history)
+        summary["verdict"] = _verdict(exp, folder, (executor, setup), summary, history)
     folder.write_json("summary.json", summary)
     return summary
 
@@ -261,9 +266,11 @@ def _tell(optimizer, designs: list, generation: list[dict], names: list[str]) ->
         optimizer.tell(designs, [cost_vector(r, names) for r in generation])
 
 
-def _verdict(exp: Experiment, folder, executor, summary: dict, history: list[dict]) -> dict:
-    """The best, nominal and runner-up designs on fresh seeds (legforge.design.verdict);
-    a resumed run that finished keeps the verdict its summary holds for the same designs."""
+def _verdict(exp: Experiment, folder, workers, summary: dict, history: list[dict]) -> dict:
+    """The best, nominal and runner-up designs on fresh seeds (legforge.design.verdict),
+    adapted with ``evaluation.verify_updates`` updates (by workers of their own where that
+    differs from the search's); a resumed run that finished keeps the verdict its summary
+    holds for the same designs."""
     names = exp.design_names
     best = [summary["best_design"][n] for n in names]
     nominal = [summary["nominal_design"][n] for n in names]
@@ -271,18 +278,31 @@ def _verdict(exp: Experiment, folder, executor, summary: dict, history: list[dic
     others = runners_up(history, best, low, high, exp.evaluation.runners_up)
     seeds = verify_seeds(exp.seed, exp.evaluation.verify_seeds)
     old = (folder.read_json("summary.json", derived=True) or {}).get("verdict") or {}
+    updates = exp.evaluation.verify_updates
+    updates = exp.adaptation.updates if updates is None else updates
     same = [r["design"] for r in old.get("runners_up", [])] == others and old.get("seeds") == seeds
+    same = same and old.get("adaptation_updates", exp.adaptation.updates) == updates
     if same and old.get("best_design") == best and old.get("nominal_design") == nominal:
         return old
+    executor, setup = workers
+    if updates != exp.adaptation.updates:  # the search's cheaper protocol, checked
+        data = {**setup.experiment, "adaptation": {**setup.experiment["adaptation"]}}
+        data["adaptation"]["updates"] = updates
+        executor = _start(exp, replace(setup, experiment=data))
 
     def score(designs, seed):
         return [r["cost"] for r in run_tasks(executor, [np.array(d) for d in designs], seed)]
 
-    return {
-        "best_design": best,
-        "nominal_design": nominal,
-        **verdict(score, best, nominal, others, seeds),
-    }
+    try:
+        return {
+            "best_design": best,
+            "nominal_design": nominal,
+            "adaptation_updates": updates,
+            **verdict(score, best, nominal, others, seeds),
+        }
+    finally:
+        if executor is not workers[0]:
+            executor.close()
 
 
 def infeasible_record(exp: Experiment, design, margins: dict, constraints) -> dict:

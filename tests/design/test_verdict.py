@@ -68,3 +68,26 @@ def test_an_optimisation_ends_with_its_verdict(tmp_path, meta_policy):
     assert (
         json.loads((out / "summary.json").read_text())["verdict"] == json.loads(before)["verdict"]
     )
+
+
+def test_a_search_without_adaptation_is_checked_by_an_adapted_verdict(tmp_path, meta_policy):
+    """``adaptation.updates: 0`` with ``evaluation.verify_updates``: the verdict's designs
+    are adapted as a search with those updates adapts them (the same nominal costs)."""
+
+    def run(name, updates, verify_updates=None):
+        evaluation = {"steps": 10, "verify_seeds": 2, "verify_updates": verify_updates}
+        adaptation = {**TRAIN["adaptation"], "updates": updates}
+        data = {**TRAIN, "policy": str(meta_policy), "evaluation": evaluation}
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(yaml.safe_dump({**data, "adaptation": adaptation}))
+        r = run_cli("optimize", path, "--out", tmp_path / name)
+        assert r.returncode == 0, r.stderr
+        return json.loads((tmp_path / name / "summary.json").read_text())["verdict"], r.stdout
+
+    adapted, _ = run("adapted", 1)
+    unadapted, _ = run("unadapted", 0)
+    checked, said = run("checked", 0, verify_updates=1)
+    assert unadapted["nominal_costs"] != adapted["nominal_costs"]  # adaptation moves costs
+    assert checked["nominal_costs"] == adapted["nominal_costs"]
+    assert checked["adaptation_updates"] == 1 and unadapted["adaptation_updates"] == 0
+    assert "with 1 adaptation updates (the search's 0)" in " ".join(said.split())
