@@ -427,6 +427,7 @@ def reproduce(
     maps: bool = True,
     runs: bool = True,
     unadapted: bool = False,
+    quick: bool = False,
     dry_run: bool = False,
     progress=None,
 ) -> dict:
@@ -438,7 +439,7 @@ def reproduce(
 
     jobs = plan(
         Path(directory), budget=budget, seeds=seeds, only=only, maps=maps, runs=runs,
-        unadapted=unadapted,
+        unadapted=unadapted, quick=quick,
     )  # fmt: skip
     root = Path(out).expanduser()
     if dry_run:

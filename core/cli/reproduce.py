@@ -27,6 +27,11 @@ def reproduce(
     unadapted: bool = typer.Option(
         False, help="Each map also without adaptation (updates 0), on the same seeds."
     ),
+    quick: bool = typer.Option(
+        False,
+        help="Optimisations search without adaptation (2-4x faster) and their verdict adapts "
+        "the designs as each file does; in runs/<stem>-quick.",
+    ),
     dry_run: bool = typer.Option(False, "--list", help="List the jobs and what is done; run none."),
 ):
     """Run every file of a folder (cost maps per terrain, every optimisation), skipping what
@@ -48,6 +53,7 @@ def reproduce(
             maps=maps,
             runs=runs,
             unadapted=unadapted,
+            quick=quick,
             dry_run=dry_run,
             progress=progress,
         )

@@ -53,10 +53,13 @@ def plan(
     maps: bool = True,
     runs: bool = True,
     unadapted: bool = False,
+    quick: bool = False,
 ) -> list[Job]:
     """Every job of the matrix, maps first (a run's path is drawn on its map); with
     ``unadapted``, each map also without adaptation (``adaptation.updates: 0``) on the same
-    seeds, to show whether adaptation changes the answer."""
+    seeds, to show whether adaptation changes the answer; with ``quick``, each optimisation
+    searches without adaptation and its verdict adapts the designs as the file does
+    (``evaluation.verify_updates``), in ``runs/<stem>-quick``."""
     files = sorted(Path(directory).expanduser().glob(f"{only}.yaml"))
     if not files:
         raise UserError(f"reproduce {directory}: no experiment file matches {only}.yaml there.")
@@ -76,10 +79,19 @@ def plan(
                     name = f"{key}-unadapted-seed{exp.seed + k}"
                     jobs.append(Job("map", name, bare, f"{key}-unadapted"))
     if runs:
-        for f, exp in exps:
-            sized = _sized(exp, budget, f)
-            jobs.append(Job("run", f.stem, sized, f"{exp.robot.type}-{terrain_key(exp)}"))
+        jobs += [_run_job(f, exp, budget, quick) for f, exp in exps]
     return jobs
+
+
+def _run_job(path: Path, exp: Experiment, budget: str | None, quick: bool) -> Job:
+    """A file's optimisation at ``budget``; ``quick``: searched without adaptation, its
+    verdict adapted as the file adapts."""
+    sized, name = _sized(exp, budget, path), path.stem
+    if quick:
+        updates = exp.adaptation.updates
+        checked = {"adaptation": {"updates": 0}, "evaluation": {"verify_updates": updates}}
+        sized, name = override(sized, checked, f"reproduce --quick ({path})"), f"{name}-quick"
+    return Job("run", name, sized, f"{exp.robot.type}-{terrain_key(exp)}")
 
 
 def _sized(exp: Experiment, budget: str | None, path: Path) -> Experiment:

@@ -5,7 +5,7 @@ import json
 
 import yaml
 
-from legforge.design.reproduce import map_optima
+from legforge.design.reproduce import map_optima, plan
 
 from ..conftest import TRAIN, run_cli
 
@@ -60,3 +60,14 @@ def test_map_optima_pairs_the_seeds():
     assert o["optimum"] == [1.0, 0.5] and o["nominal_cost"] == 11.5
     imp = o["improvement_percent"]  # paired by seed: the seeds' scale cancels
     assert abs(imp["mean"] - 20.0) < 1e-9 and abs(imp["low"] - 20.0) < 1e-9
+
+
+def test_a_quick_matrix_searches_unadapted_and_verifies_adapted(tmp_path):
+    (tmp_path / "2d_C_v_flat.yaml").write_text(
+        yaml.safe_dump({**TRAIN, "objective": {"type": "C_v"}})
+    )
+    (job,) = plan(tmp_path, maps=False, quick=True)
+    assert job.name == "2d_C_v_flat-quick" and job.exp.adaptation.updates == 0
+    assert job.exp.evaluation.verify_updates == TRAIN["adaptation"]["updates"]
+    (job,) = plan(tmp_path, maps=False)
+    assert job.name == "2d_C_v_flat" and job.exp.evaluation.verify_updates is None
