@@ -10,7 +10,6 @@ not, so 0 means "no better than nominal".
 from __future__ import annotations
 
 import numpy as np
-from nevergrad.optimization.multiobjective import HypervolumeIndicator
 
 from legforge.design.generation import WORST_COST
 
@@ -53,4 +52,6 @@ def hypervolume(records: list[dict], names: list[str], reference: list[float]) -
     points = [p for p in points if np.all(p < ref)]
     if not points:
         return 0.0
+    from nevergrad.optimization.multiobjective import HypervolumeIndicator  # slow to import
+
     return float(HypervolumeIndicator(ref).compute(points))

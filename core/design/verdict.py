@@ -13,7 +13,6 @@ lead) is not established.
 from __future__ import annotations
 
 import numpy as np
-from scipy import stats
 
 from legforge.api import to_unit
 from legforge.design.generation import WORST_COST
@@ -51,6 +50,8 @@ def interval(values: np.ndarray) -> tuple[float, float, float]:
     mean = float(np.mean(values))
     if len(values) < 2:
         return mean, float("nan"), float("nan")
+    from scipy import stats  # slow to import: only where an interval is computed
+
     half = float(
         stats.t.ppf(0.975, len(values) - 1) * np.std(values, ddof=1) / np.sqrt(len(values))
     )

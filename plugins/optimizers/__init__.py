@@ -16,13 +16,26 @@ from __future__ import annotations
 
 import abc
 import itertools
+from typing import TYPE_CHECKING
 
-import nevergrad as ng
 import numpy as np
 from pydantic import Field
 
 from legforge import hookimpl
 from legforge.api import INFEASIBLE_COST, Optimizer, OptimizerConfig, from_unit, to_unit
+
+if TYPE_CHECKING:
+    import nevergrad as ng
+
+
+def _nevergrad():
+    """nevergrad, imported when an optimiser is made: its import takes seconds, which every
+    process that loads the plugins without optimising (a scoring worker, ``legforge
+    validate``) is spared."""
+    import nevergrad
+
+    return nevergrad
+
 
 RESAMPLES = 50  # proposals drawn per slot, at most, before an infeasible one is handed out
 REPAIR_STEPS = 20  # bisection steps of a repair: to 1e-6 of the segment
@@ -46,6 +59,7 @@ class _Nevergrad(Optimizer):
         self._best = (np.inf, self.nominal.copy())
 
     def _parametrization(self, bounded: bool = True):
+        ng = _nevergrad()
         if all(c is None for c in self.choices):
             unit = self._to_unit(self.nominal)
             return (
@@ -170,7 +184,7 @@ class CMAES(_Nevergrad):
         return super()._parametrization(bounded=False)
 
     def _make(self, param):
-        family = ng.families.ParametrizedCMA(
+        family = _nevergrad().families.ParametrizedCMA(
             popsize=self.config.population, scale=self.config.sigma
         )
         budget = self.config.generations * self.config.population
@@ -193,7 +207,7 @@ class NevergradOptimizer(_Nevergrad):
         from legforge.api.errors import PluginError
         from legforge.api.registry import did_you_mean
 
-        registry = ng.optimizers.registry
+        registry = _nevergrad().optimizers.registry
         if self.config.name not in registry:
             raise PluginError(
                 f"optimizer.name: '{self.config.name}' is not a nevergrad optimizer."
