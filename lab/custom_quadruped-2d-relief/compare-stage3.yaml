@@ -3,7 +3,7 @@
 # the `meta` slot) against the same stage with uniform designs (stage3-uniform.yaml, in the
 # `naive` slot: both are Reptile policies here), over the 3 x 3 grid and the seeds of
 # compare.yaml, each before and after the same 5 adaptation updates (run from the
-# repository root, after both trainings):
+# repository root; the weights are the two trainings' last, kept here):
 #   legforge compare lab/custom_quadruped-2d-relief/compare-stage3.yaml --terrain steps:mid --out ~/legforge-runs/cmp-stage3/steps
 #   legforge compare lab/custom_quadruped-2d-relief/compare-stage3.yaml --out ~/legforge-runs/cmp-stage3/flat
 robot:
@@ -17,8 +17,8 @@ terrain: {type: flat}
 objective: {type: C_v}
 environment: {preset: stride, follow_ground: true, relief_lift: 0.75}  # both policies'
 compare:
-  meta: ~/legforge-runs/meta-relief-replay/run
-  naive: ~/legforge-runs/meta-relief-uniform/run
+  meta: lab/custom_quadruped-2d-relief/stage3-replay-update17.pt
+  naive: lab/custom_quadruped-2d-relief/stage3-uniform-update17.pt
   grid: 3
   episodes: 32
   seeds: 2
