@@ -2,8 +2,7 @@
 # (examples/train_reptile_2d_relief.yaml, then _relief_steps.yaml; its weights are in
 # lab/custom_quadruped-2d-relief/) meta-fine-tuned 17 more outer updates (6.4M samples)
 # with each task's design drawn by prioritised design replay: half the tasks replay the
-# designs it fell on most (MODELS.md, "The 2-D meta-policy under the relief lift"). From
-# the repository root:
+# designs it fell on most (MODELS.md, "The 2-D meta-policy under the relief lift"):
 #   legforge train examples/train_reptile_2d_relief_replay.yaml \
 #     --out ~/legforge-runs/meta-relief-replay/run
 robot:
@@ -33,5 +32,9 @@ training:
     - {type: hills}
     - {type: steps}
     - {type: steps}
-  init_policy: lab/custom_quadruped-2d-relief/mean-both-stages.pt
+  # the mean of both stages' outer updates 17-34 (a copy: lab/custom_quadruped-2d-relief/):
+  #   legforge average ~/legforge-runs/meta-relief/run/checkpoints/model_{17..34}.pt \
+  #     ~/legforge-runs/meta-relief-steps/run/checkpoints/model_{17..34}.pt \
+  #     --out ~/legforge-runs/meta-relief/mean-both-stages.pt
+  init_policy: ~/legforge-runs/meta-relief/mean-both-stages.pt
 seed: 3

@@ -2,10 +2,10 @@
 # the thigh and calf lengths on flat ground, whose inner loop is exactly the scoring's
 # adaptation (K = U = 5 PPO updates of T = 50 steps on N = 300 robots, a fresh Adam at
 # 5e-4), started from the naive run half-way (examples/go1/train_naive.yaml, its
-# model_500, 12.8M samples, kept in lab/go1-naive/) and trained for the samples the naive
+# model_500, 12.8M samples; a copy is lab/go1-naive/model_500.pt) and trained for the samples the naive
 # run took from there to its end (34 outer updates x 375,000 = 12.75M), so that it and its
 # naive twin (the naive run's end) have equal samples for `legforge compare`. About 2
-# hours on 2 cores, from the repository root:
+# hours on 2 cores:
 #   legforge train examples/go1/train_reptile.yaml --out ~/legforge-runs/go1-reptile
 robot:
   type: mjcf
@@ -29,5 +29,5 @@ training:
   meta_batch: 5
   inner_steps: 5
   inner_learning_rate: 0.0005
-  init_policy: lab/go1-naive/model_500.pt  # the naive run half-way (from the repository root)
+  init_policy: ~/legforge-runs/go1-naive/checkpoints/model_500.pt  # the naive run half-way
 seed: 0

@@ -1,5 +1,5 @@
 # The control of examples/train_reptile_2d_relief_replay.yaml: the same stage 3 with
-# uniform designs, one change at a time (MODELS.md). From the repository root:
+# uniform designs, one change at a time (MODELS.md):
 #   legforge train lab/custom_quadruped-2d-relief/stage3-uniform.yaml --out ~/legforge-runs/meta-relief-uniform/run
 robot:
   type: custom_quadruped
@@ -26,5 +26,9 @@ training:
     - {type: hills}
     - {type: steps}
     - {type: steps}
-  init_policy: lab/custom_quadruped-2d-relief/mean-both-stages.pt
+  # the mean of both stages' outer updates 17-34 (a copy: lab/custom_quadruped-2d-relief/):
+  #   legforge average ~/legforge-runs/meta-relief/run/checkpoints/model_{17..34}.pt \
+  #     ~/legforge-runs/meta-relief-steps/run/checkpoints/model_{17..34}.pt \
+  #     --out ~/legforge-runs/meta-relief/mean-both-stages.pt
+  init_policy: ~/legforge-runs/meta-relief/mean-both-stages.pt
 seed: 3
