@@ -104,7 +104,7 @@ class MetaAlgorithm(TrainingAlgorithm):
 
     Config = MetaConfig
 
-    def __init__(self, config: MetaConfig):
+    def __init__(self, config: MetaConfig | None = None):  # as Plugin's
         super().__init__(config)
         c = self.config
         self.replay = (
