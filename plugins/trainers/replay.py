@@ -56,8 +56,11 @@ class DesignReplay:
 
     def record(self, design: np.ndarray, slot: int, score: float) -> None:
         """A task's score: into its slot, or a fresh design into the buffer (in place of the
-        lowest scorer once it is full, if it scored higher)."""
+        lowest scorer once it is full, if it scored higher). A replayed design whose slot a
+        fresh one took earlier in the same update counts as fresh."""
         self.draws += 1
+        if slot >= 0 and not np.array_equal(self.designs[slot], design):
+            slot = -1
         if slot < 0:
             if len(self.scores) < self.size:
                 self.designs = np.vstack([self.designs.reshape(-1, len(design)), design])

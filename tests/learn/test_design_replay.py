@@ -28,6 +28,13 @@ def test_the_replay_favours_the_designs_that_fall_and_keeps_the_worst():
     assert replay.designs.tolist() == [[0.7, 0.7], [0.6, 1.4], [1.3, 1.3]]
     replay.record(replay.designs[0], 0, 0.05)  # a replayed design keeps its latest score
     assert replay.scores.tolist() == [0.05, 0.3, 0.1]
+    # a replayed design whose slot a fresh one took earlier in the same update is fresh:
+    # its score does not land on the newcomer
+    replayed = replay.designs[0].copy()  # (0.7, 0.7), drawn from slot 0 ...
+    replay.record(np.array([1.2, 0.8]), -1, 0.4)  # ... which a fresh design takes first
+    replay.record(replayed, 0, 0.01)
+    assert replay.designs.tolist() == [[1.2, 0.8], [0.6, 1.4], [1.3, 1.3]]
+    assert replay.scores.tolist() == [0.4, 0.3, 0.1]
     again = DesignReplay(size=3, probability=1.0, temperature=0.5)
     again.load_state_dict(replay.state_dict())
     assert np.array_equal(again.priorities(), replay.priorities())
