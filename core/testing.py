@@ -280,6 +280,10 @@ def _check_executor(cls, config, robot):
     finally:
         executor.close()
     problems = []
+    try:
+        executor.close()  # a run closes its search's workers early, then again at its end
+    except Exception as exc:  # noqa: BLE001 - a contract check reports what it finds
+        problems.append(f"a second close() raised {exc!r}")
     if list(out) != [2, 4, 6, 8, 10]:
         problems.append(f"map([1, 2, 3, 4, 5]) after start(x -> 2x) gave {out}")
     if arrived != {i: 2 * (i + 1) for i in range(5)}:

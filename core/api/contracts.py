@@ -160,7 +160,7 @@ class Executor(Plugin):
         """``[task(item) for item in items]``, in order, wherever the executor runs them."""
 
     def close(self) -> None:
-        """Release workers; the default holds none."""
+        """Release workers; the default holds none. A second call does nothing."""
 
 
 DEFAULT_BACKEND = "mujoco_batch"

@@ -288,6 +288,7 @@ def _verdict(exp: Experiment, folder, workers, summary: dict, history: list[dict
     if updates != exp.adaptation.updates:  # the search's cheaper protocol, checked
         data = {**setup.experiment, "adaptation": {**setup.experiment["adaptation"]}}
         data["adaptation"]["updates"] = updates
+        executor.close()  # the search is done: its workers go before the verdict's start
         executor = _start(exp, replace(setup, experiment=data))
 
     def score(designs, seed):

@@ -39,6 +39,9 @@ class LocalExecutor(Executor):
     def start(self, setup):
         self.task = setup(0)
 
+    def close(self):
+        self.task = None  # its environment's memory goes with it
+
     def map(self, items, on_result=None):
         results = []
         for i, item in enumerate(items):
