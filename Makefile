@@ -25,13 +25,16 @@ lint: install
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
 
+# The suite runs on TEST_WORKERS processes (pytest-xdist), one test file each at a time;
+# OMP_WAIT_POLICY=PASSIVE keeps two jobs on few cores from slowing each other fivefold.
+TEST_WORKERS ?= 2
 test: install lint
-	$(VENV)/bin/pytest -q
+	OMP_WAIT_POLICY=PASSIVE $(VENV)/bin/pytest -q -n $(TEST_WORKERS) --dist loadfile
 
 # The suite under each library's own kernels (AVX-512, AMX where the CPU has them) instead
 # of the default AVX2 pin: the README's quickstart is then checked within its tolerance.
 test-native: install
-	LEGFORGE_KERNELS=native $(VENV)/bin/pytest -q
+	LEGFORGE_KERNELS=native OMP_WAIT_POLICY=PASSIVE $(VENV)/bin/pytest -q -n $(TEST_WORKERS) --dist loadfile
 
 demo: install
 	$(VENV)/bin/legforge run examples/quickstart.yaml

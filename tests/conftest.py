@@ -11,10 +11,10 @@ ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 
 
-def run_cli(*args, env=None, cwd=None, timeout=300):
-    """Run the real ``legforge`` command line in a subprocess."""
+def run_cli(*args, env=None, cwd=None, timeout=300, python=sys.executable):
+    """Run the real ``legforge`` command line in a subprocess (of ``python``)."""
     return subprocess.run(
-        [sys.executable, "-m", "legforge.cli", *map(str, args)],
+        [str(python), "-m", "legforge.cli", *map(str, args)],
         capture_output=True,
         text=True,
         env=env,
