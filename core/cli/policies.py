@@ -34,11 +34,8 @@ def policies(
     elif name:
         _show(cards[0])
     else:
-        table = Table("policy", "role", "robot", "design", "terrains", "samples", "twin")
-        for column in (table.columns[0], table.columns[-1]):  # names whole, never cut
-            column.no_wrap, column.min_width = True, max(len(c["name"]) for c in cards)
-        for c in cards:
-            table.add_row(
+        rows = [
+            (
                 c["name"],
                 c["role"],
                 c["robot"],
@@ -47,7 +44,22 @@ def policies(
                 f"{c['samples'] / 1e6:.1f}M",
                 c.get("twin", ""),
             )
-        console.print(table)
+            for c in cards
+        ]
+        header = ("policy", "role", "robot", "design", "terrains", "samples", "twin")
+        widths = [max(len(cell) for cell in column) for column in zip(header, *rows, strict=True)]
+        if sum(widths) + 3 * len(widths) + 1 <= console.width:  # the table, unwrapped
+            table = Table(*header)
+            for row in rows:
+                table.add_row(*row)
+            console.print(table)
+            return
+        for name, role, robot, design, terrains, samples, twin in rows:  # a narrow terminal
+            twin = f", naive twin {twin}" if twin else ""
+            console.print(
+                f"[bold]{name}[/]: {role}, {robot}, {design}, {terrains}, {samples} samples{twin}",
+                highlight=False,
+            )
 
 
 def _show(c: dict) -> None:

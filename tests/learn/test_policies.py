@@ -2,6 +2,7 @@
 (policy, experiment) into what is simulated."""
 
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -73,6 +74,18 @@ def test_policies_lists_every_shipped_file_and_shows_one():
     assert r.returncode == 0 and "lineage" in r.stdout and "hip_gear_ratio" in r.stdout
     r = run_cli("policies", "custom_quadruped-9d")
     assert r.returncode == 2 and "shipped policies: anymal_b" in r.stderr
+
+
+@pytest.mark.parametrize("columns", [80, 200])
+def test_the_policies_list_shows_every_column_on_any_width(columns):
+    """An 80-column terminal once got the table with its middle columns zero wide."""
+    r = run_cli("policies", env={**os.environ, "COLUMNS": str(columns)})
+    assert r.returncode == 0, r.stderr
+    text = " ".join(r.stdout.split())
+    for card in json.loads(run_cli("policies", "--json").stdout):
+        assert card["name"] in text
+    assert "flat, hills, steps" in text and "43.6M" in text  # whole cells, none cut
+    assert max(map(len, r.stdout.splitlines())) <= columns
 
 
 def _experiment(write_yaml, **changes):
