@@ -118,6 +118,16 @@ def evaluate(
             f"{r['fall_rate']:.1%}",
         )
     console.print(table)
+    for label, r in rows:  # how the joints worked
+        roles = ", ".join(
+            f"{role} {tau:.1f} N m, {r['joint_speed_rms_rad_s'][role]:.2f} rad/s"
+            for role, tau in r["joint_torque_rms_nm"].items()
+        )
+        console.print(
+            f"{label}: RMS joint torque and speed {roles}; mean positive mechanical power "
+            f"{r['mech_power_w']:.0f} W",
+            highlight=False,
+        )
 
 
 @app.command()

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from legforge.api.learning import Stats
+from legforge.api.robot import JOINT_ROLES
 from legforge.learn.ppo import Cohort, Learner
 from legforge.learn.rollout import Timing, Transition, rollout
 from legforge.sim.env import BatchEnv
@@ -188,9 +189,14 @@ def evaluate_policy(
 ) -> dict:
     """One episode per environment (up to ``max_steps``), deterministic actions.
 
-    Returns mean reward per step, mean velocity tracking error (m/s), fall rate.
+    Returns mean reward per step, mean velocity tracking error (m/s), fall rate, and how
+    the joints worked: RMS torque and speed per joint role (``JOINT_ROLES``, the mean over
+    legs) and the mean positive mechanical power (W), over the steps the robots walked.
     """
     n = env.num_envs
+    legs = len(env.robot.legs)
+    joints = {k: np.zeros(len(JOINT_ROLES)) for k in ("torque_sq", "speed_sq")}
+    power_w = 0.0
     env.reseed(seed)
     env.set_designs(np.tile(np.asarray(design, float), (n, 1)))
     alive = np.ones(n, dtype=bool)
@@ -213,6 +219,11 @@ def evaluate_policy(
         sums["steady"] += np.where(steady, vel, 0.0)
         sums["steady_steps"] += steady
         fell[:] |= alive & t.extras["fell"]
+        tau, qd = env.signals["joint_torque_nm"][alive], env.signals["joint_speed_rad_s"][alive]
+        joints["torque_sq"] += (tau**2).reshape(-1, legs, len(JOINT_ROLES)).sum(axis=(0, 1))
+        joints["speed_sq"] += (qd**2).reshape(-1, legs, len(JOINT_ROLES)).sum(axis=(0, 1))
+        nonlocal power_w
+        power_w += float(np.maximum(tau * qd, 0.0).sum())
         alive = alive & ~t.dones.numpy().astype(bool)
         return bool(alive.any())
 
@@ -229,4 +240,13 @@ def evaluate_policy(
         "yaw_rate_error_rad_s": float((sums["yaw"] / steps).mean()),
         "fall_rate": float(fell.mean()),
         "episodes": int(n),
+        "joint_torque_rms_nm": _per_role(joints["torque_sq"], sums["steps"].sum() * legs),
+        "joint_speed_rms_rad_s": _per_role(joints["speed_sq"], sums["steps"].sum() * legs),
+        "mech_power_w": power_w / max(sums["steps"].sum(), 1),
+    }
+
+
+def _per_role(sum_sq: np.ndarray, count: float) -> dict[str, float]:
+    return {
+        role: float(np.sqrt(s / max(count, 1))) for role, s in zip(JOINT_ROLES, sum_sq, strict=True)
     }

@@ -209,6 +209,12 @@ def test_evaluate_cli_json_and_bad_checkpoints(tiny, tmp_path):
     for key in (*keys, "fall_rate"):
         assert isinstance(out[key], float) and isinstance(out["adapted"][key], float), key
     assert out["vel_error_mps"] > 0 and out["yaw_rate_error_rad_s"] > 0
+    for r in (out, out["adapted"]):  # how the joints worked, per role over the 4 legs
+        tau, speed = r["joint_torque_rms_nm"], r["joint_speed_rms_rad_s"]
+        assert list(tau) == list(speed) == ["haa", "hfe", "kfe"]
+        assert all(0 < tau[k] < limit for k, limit in (("haa", 84), ("hfe", 84), ("kfe", 120)))
+        # mean positive power <= sum over joints of E|tau qd| <= sum of rms(tau) rms(qd)
+        assert 0 < r["mech_power_w"] <= 4 * sum(tau[k] * speed[k] for k in tau) + 1e-9
     corrupt = tmp_path / "corrupt.pt"
     corrupt.write_bytes((run_dir / "checkpoints" / "last.pt").read_bytes()[:200])
     for bad in (corrupt, tmp_path / "missing.pt"):
