@@ -230,14 +230,27 @@ def export(
     return export_onnx(pol, _design(pol, design), Path(out).expanduser(), adapt)
 
 
-def verify(run: str | Path, iterations: int = 100, seeds: int | None = None, progress=None) -> dict:
+def verify(
+    run: str | Path,
+    iterations: int = 100,
+    seeds: int | None = None,
+    progress=None,
+    *,
+    design: dict[str, float] | None = None,
+    against: dict[str, float] | None = None,
+    objective: str | None = None,
+) -> dict:
     """``legforge verify``: a policy fine-tuned at the run's best and at its nominal design
     (``iterations`` PPO updates each), both scored on fresh seeds (default
     ``evaluation.verify_seeds``); ``verify.json``'s contents. ``progress(label, report)``
-    after each update of each fine-tune."""
+    after each update of each fine-tune. ``design`` / ``against`` ``{name: value}`` (the
+    others nominal): another design in the best's / the nominal's place (both: any two
+    designs of a run or a cost map's folder); ``objective``: scored under it instead."""
     from legforge.design.verify import verify as run_verify
 
-    return run_verify(Path(run).expanduser(), iterations, seeds, progress)
+    return run_verify(
+        Path(run).expanduser(), iterations, seeds, progress, design, against, objective
+    )
 
 
 def export_design(run: str | Path, out: str | Path, design: str = "best") -> dict:

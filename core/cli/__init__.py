@@ -173,18 +173,18 @@ bench_app = typer.Typer(help="Benchmarks (medians of repeats, ratios from the sa
 app.add_typer(bench_app, name="bench")
 
 
-def set_values(sets: list[str]) -> dict[str, float]:
-    """``--set NAME=VALUE`` options as a design ``{name: value}`` (checked against the
-    robot's design space where it is used)."""
+def set_values(sets: list[str], option: str = "--set") -> dict[str, float]:
+    """``--set NAME=VALUE`` options (or ``option``'s) as a design ``{name: value}`` (checked
+    against the robot's design space where it is used)."""
     design = {}
     for item in sets:
         name, sep, raw = item.partition("=")
         if not sep:
-            raise UserError(f"--set {item!r}: write NAME=VALUE, e.g. thigh_length_scale=1.2")
+            raise UserError(f"{option} {item!r}: write NAME=VALUE, e.g. thigh_length_scale=1.2")
         try:
             design[name.strip()] = float(raw)
         except ValueError:
-            raise UserError(f"--set {name.strip()}={raw}: the value must be a number") from None
+            raise UserError(f"{option} {name.strip()}={raw}: the value must be a number") from None
     return design
 
 

@@ -9,7 +9,7 @@ import typer
 from rich.table import Table
 
 from legforge.api.errors import UserError
-from legforge.cli import app, console, experiment_file, fail
+from legforge.cli import app, console, experiment_file, fail, set_values
 
 
 def _print_front(summary: dict) -> None:
@@ -224,13 +224,28 @@ def verify(
         100, help="PPO updates of each fine-tune (training.num_envs x steps_per_env each)."
     ),
     seeds: int = typer.Option(None, help="Fresh seeds (default: evaluation.verify_seeds)."),
+    design: list[str] = typer.Option(
+        [], "--design", help="In the best's place: NAME=VALUE (repeat; the others nominal)."
+    ),
+    against: list[str] = typer.Option(
+        [], "--against", help="In the nominal's place: NAME=VALUE (repeat; the others nominal)."
+    ),
+    objective: str = typer.Option(None, help="Score under this objective (default: the run's)."),
 ):
     """Fine-tune a policy at the best and at the nominal design and score both: does the
-    optimum still win when each design has its own controller?"""
+    optimum still win when each design has its own controller? With --design and
+    --against, any two designs of a run or of a cost map's folder."""
     from legforge import workflows
 
+    try:
+        chosen = set_values(design, "--design") if design else None
+        base = set_values(against, "--against") if against else None
+    except UserError as exc:
+        fail(exc)
+    first = "the best" if chosen is None else f"({', '.join(f'{v:g}' for v in chosen.values())})"
+    second = "the nominal" if base is None else f"({', '.join(f'{v:g}' for v in base.values())})"
     console.print(
-        f"fine-tuning a specialised policy at the best and at the nominal design of {run_dir}, "
+        f"fine-tuning a specialised policy at {first} and at {second} design of {run_dir}, "
         f"{iterations} PPO updates each; then both on fresh seeds",
         highlight=False,
     )
@@ -244,11 +259,13 @@ def verify(
             )
 
     try:
-        result = workflows.verify(run_dir, iterations, seeds, progress)
+        result = workflows.verify(
+            run_dir, iterations, seeds, progress, design=chosen, against=base, objective=objective
+        )
     except UserError as exc:
         fail(exc)
     _print_verify(result)
-    console.print(f"written to {Path(run_dir) / 'verify.json'}", highlight=False)
+    console.print(f"written to {result['written']}", highlight=False)
 
 
 @app.command("export-design")
@@ -273,16 +290,26 @@ def _print_verify(v: dict) -> None:
     interval = (
         f" (95% interval {imp['low']:.1f}% to {imp['high']:.1f}%)" if seeds > 1 else " (one seed)"
     )
-    said = (
-        "the optimum still wins with its own controller"
-        if v["established"]
-        else "with its own controller the optimum's lead is not established"
-    )
     best = ", ".join(f"{x:.3f}" for x in v["best_design"])
+    if v.get("pair"):
+        other = ", ".join(f"{x:.3f}" for x in v["nominal_design"])
+        where = f"at ({best}) against {v['nominal_mean']:.4g} at ({other})"
+        if v["established"]:
+            said = "the first is better, each with its own controller"
+        elif seeds > 1 and imp["high"] < 0:
+            said = "the second is better, each with its own controller"
+        else:
+            said = "with their own controllers the difference is not established"
+    else:
+        where = f"at the best design ({best}) against {v['nominal_mean']:.4g} at the nominal design"
+        said = (
+            "the optimum still wins with its own controller"
+            if v["established"]
+            else "with its own controller the optimum's lead is not established"
+        )
     console.print(
         f"verify ({v['fine_tune']['samples'] / 1e6:.2f}M samples of fine-tuning per design, "
-        f"{seeds} fresh seeds): {name} {v['best_mean']:.4g} at the best design ({best}) "
-        f"against {v['nominal_mean']:.4g} at the nominal design, improvement "
+        f"{seeds} fresh seeds): {name} {v['best_mean']:.4g} {where}, improvement "
         f"{imp['mean']:.1f}%{interval}: {said}",
         highlight=False,
     )

@@ -20,7 +20,8 @@ import numpy as np
 import yaml
 
 from legforge.api.errors import UserError, given
-from legforge.config.overrides import override, with_algorithm, with_nominal
+from legforge.api.registry import did_you_mean
+from legforge.config.overrides import checked_design, override, with_algorithm, with_nominal
 from legforge.config.schema import Experiment, experiment_model
 from legforge.design.generation import EvaluatorSetup
 from legforge.design.verdict import verdict, verify_seeds
@@ -33,25 +34,54 @@ ITERATIONS = 100  # PPO updates per fine-tune: 5M samples at the default 1000 x 
 
 
 def verify(
-    run_dir: Path, iterations: int = ITERATIONS, seeds: int | None = None, progress=None
+    run_dir: Path,
+    iterations: int = ITERATIONS,
+    seeds: int | None = None,
+    progress=None,
+    design: dict[str, float] | None = None,
+    against: dict[str, float] | None = None,
+    objective: str | None = None,
 ) -> dict:
     """Fine-tune at the best and the nominal design and score both on fresh seeds;
-    ``progress(label, report)`` is called after each PPO update of each fine-tune."""
+    ``progress(label, report)`` is called after each PPO update of each fine-tune.
+
+    ``design`` / ``against`` ``{name: value}`` (the others nominal) put another design in
+    the best's / the nominal's place: any two cells of a run, or of a cost map's folder
+    when both are given; ``objective``: score them under this objective instead of the
+    run's. Such a pair's result goes to ``verify-<objective>-<design>-against-<against>.json``
+    and its fine-tunes to ``verify/<values>``, reused by every pair that holds the design
+    (a fine-tune does not depend on the objective)."""
     folder = RunFolder(run_dir)
-    exp, summary = _run(folder)
+    pair = design is not None or against is not None or objective is not None
+    exp, summary = _run(folder, optimised=design is None or against is None)
+    if objective is not None:
+        known = sorted(exp.registry.kinds["objectives"])
+        if objective not in known:
+            raise UserError(
+                f"{given('objective', objective)}: no such objective. Installed: "
+                f"{', '.join(known)}.{did_you_mean(objective, known)}"
+            )
+        # the whole section replaced (a list is not merged): the run's options are its own
+        exp = override(exp, {"objective": [{"type": objective}]}, ("objective", objective))
     if iterations < 1:
         raise UserError(
             f"{given('iterations', iterations)}: give at least 1 PPO update per fine-tune."
         )
     names = exp.design_names
+    nominal = {e.name: e.nominal for e in exp.robot.design}
+    chosen = {
+        "best": _cell(exp, nominal, design, "design") if design is not None else None,
+        "nominal": _cell(exp, nominal, against, "against") if against is not None else None,
+    }
     designs = {
-        "best": [summary["best_design"][n] for n in names],
-        "nominal": [summary["nominal_design"][n] for n in names],
+        "best": chosen["best"] or [summary["best_design"][n] for n in names],
+        "nominal": chosen["nominal"] or [summary["nominal_design"][n] for n in names],
     }
     weights = {}
-    for label, design in designs.items():
-        tuned = fine_tune_experiment(exp, design, iterations)
-        last = _fine_tune(tuned, folder.path / "verify" / label, progress, label)
+    for label, values in designs.items():
+        tuned = fine_tune_experiment(exp, values, iterations)
+        where = _label(values) if pair else label
+        last = _fine_tune(tuned, folder.path / "verify" / where, progress, where)
         payload = load_checkpoint(last)
         weights[label] = {"actor": payload["actor"], "critic": payload["critic"]}
     count = exp.evaluation.verify_seeds if seeds is None else seeds
@@ -80,21 +110,46 @@ def verify(
         **verdict(score, designs["best"], designs["nominal"], [], fresh),
     }
     result.pop("runners_up")
-    result["meta_verdict"] = summary.get("verdict", {}).get("improvement_percent")
-    folder.write_json("verify.json", result)
+    if pair:
+        result["pair"] = True
+        cells = f"{_label(designs['best'])}-against-{_label(designs['nominal'])}"
+        name = f"verify-{exp.objective_names[0]}-{cells}.json"
+    else:
+        result["meta_verdict"] = summary.get("verdict", {}).get("improvement_percent")
+        name = "verify.json"
+    folder.write_json(name, result)
+    result["written"] = str(folder.path / name)
     return result
 
 
-def _run(folder: RunFolder) -> tuple[Experiment, dict]:
-    """The run's experiment as it was simulated and its summary, or why there are none."""
+def _cell(exp: Experiment, nominal: dict, values: dict, where: str) -> list[float]:
+    """A design given by some of its values, the others nominal, checked against bounds."""
+    values = {**nominal, **checked_design(values, exp.robot.design, exp.robot.type, where)}
+    return [values[n] for n in exp.design_names]
+
+
+def _label(values: list[float]) -> str:
+    return "-".join(f"{v:g}" for v in values)
+
+
+def _run(folder: RunFolder, optimised: bool = True) -> tuple[Experiment, dict]:
+    """The run's experiment as it was simulated and its summary (``optimised``: a finished
+    optimisation's, else any folder's config.yaml, a cost map's too), or why there are none."""
     config, summary = folder.path / "config.yaml", folder.read_json("summary.json", derived=True)
-    if not config.exists() or summary is None or "best_design" not in summary:
+    if optimised and (not config.exists() or summary is None or "best_design" not in summary):
         raise UserError(
             f"verify {folder.path}: no finished optimisation there (config.yaml and "
             "summary.json with a best design); give the folder of a `legforge optimize` or "
-            "`legforge run` that finished, or resume it first."
+            "`legforge run` that finished, or resume it first, or give both --design and "
+            "--against to compare two designs of any run or cost map."
         )
-    if "pareto_front" in summary:
+    if not config.exists():
+        raise UserError(
+            f"verify {folder.path}: no config.yaml there; give the folder of a `legforge "
+            "optimize`, `legforge run` or `legforge costmap`."
+        )
+    summary = summary or {}
+    if "pareto_front" in summary and optimised:
         raise UserError(
             f"verify {folder.path}: a multi-objective run has a front, not one best design; "
             "verify the single-objective run of the cost you care about."

@@ -57,8 +57,39 @@ def test_verify_fine_tunes_both_designs_and_reports_the_improvement(meta_policy,
     assert json.loads((run / "verify.json").read_text())["best_costs"] == v["best_costs"]
     r = run_cli("report", run)
     assert r.returncode == 0 and "verify (" in r.stdout
+    # any two designs: the best and the nominal given by value reproduce verify.json's
+    # figures to the digit (the same fine-tunes, trained again in folders of their own)
+    best = dict(summary["best_design"])
+    pair = [f"--design={k}={x!r}" for k, x in best.items()]
+    r = run_cli("verify", run, *pair, "--against", "shank_length_scale=1", "--iterations", 2,
+                "--seeds", 2, "--objective", "C_tau")  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    cells = "-".join(f"{x:g}" for x in best.values())
+    again = json.loads((run / f"verify-C_tau-{cells}-against-1-1.json").read_text())
+    assert again["best_costs"] == v["best_costs"] and again["nominal_costs"] == v["nominal_costs"]
+    assert again["pair"] and (run / "verify" / "1-1" / "checkpoints" / "last.pt").exists()
+    # a folder with only a config.yaml (a cost map's) takes a pair, not a best design
+    only = tmp_path / "map"
+    only.mkdir()
+    (only / "config.yaml").write_text((run / "config.yaml").read_text())
+    r = run_cli("verify", only, "--design", "thigh_length_scale=0.8", "--iterations", 1)
+    assert r.returncode == 2 and "give both --design and --against" in r.stderr
+    r = run_cli("verify", only, "--design", "thigh_length_scale=1.6", "--against",
+                "thigh_length_scale=1", "--iterations", 1)  # fmt: skip
+    assert r.returncode == 2 and "thigh_length_scale=1.6" in r.stderr
+    assert "outside its bounds [0.6, 1.4]" in r.stderr and "Traceback" not in r.stderr
+    r = run_cli("verify", only, "--design", "thigh_length_scale=0.8", "--against",
+                "thigh_length_scale=1", "--objective", "C_tua")  # fmt: skip
+    assert r.returncode == 2 and "Did you mean 'C_tau'" in r.stderr, r.stderr
+    pair = ["--design", "thigh_length_scale=0.8", "--against", "thigh_length_scale=1"]
+    r = run_cli("verify", only, *pair, "--iterations", 1, "--seeds", 2, "--objective", "C_v")
+    assert r.returncode == 0, r.stderr
+    assert "at (0.800, 1.000) against" in " ".join(r.stdout.split())
+    assert (only / "verify-C_v-0.8-1-against-1-1.json").exists()
 
 
 def test_verify_refuses_a_folder_without_an_optimum(tmp_path):
     r = run_cli("verify", tmp_path)
     assert r.returncode == 2 and "no finished optimisation there" in r.stderr
+    r = run_cli("verify", tmp_path, "--design", "thigh_length_scale=1", "--against", "a=1")
+    assert r.returncode == 2 and "no config.yaml there" in r.stderr
