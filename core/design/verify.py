@@ -54,6 +54,7 @@ def verify(
     folder = RunFolder(run_dir)
     pair = design is not None or against is not None or objective is not None
     exp, summary = _run(folder, optimised=design is None or against is None)
+    trained = exp  # the fine-tunes train under the run's own experiment, whatever scores them
     if objective is not None:
         known = sorted(exp.registry.kinds["objectives"])
         if objective not in known:
@@ -79,7 +80,7 @@ def verify(
     }
     weights = {}
     for label, values in designs.items():
-        tuned = fine_tune_experiment(exp, values, iterations)
+        tuned = fine_tune_experiment(trained, values, iterations)
         where = _label(values) if pair else label
         last = _fine_tune(tuned, folder.path / "verify" / where, progress, where)
         payload = load_checkpoint(last)
