@@ -368,7 +368,8 @@ def policies_table() -> str:
 
 def report(run: str | Path, costmap: str | Path | None = None) -> dict:
     """``legforge report``: the run folder's plots made; its summary, best candidates,
-    verification (``verify.json``) and provenance (``run.json``, with what each resume
+    verification (``verify.json``, and ``verify_pairs``: the ``verify --design --against``
+    checks) and provenance (``run.json``, with what each resume
     computed differently) returned."""
     from legforge.design.report import report as make_report
     from legforge.runs.provenance import differences
@@ -378,8 +379,10 @@ def report(run: str | Path, costmap: str | Path | None = None) -> dict:
     record = result["provenance"] or {}
     for later in record.get("resumed") or []:
         later["differences"] = differences(record.get("started") or {}, later)
-    verified = RunFolder(run).read_json("verify.json", derived=True)
-    return {**result, "verify": verified}
+    folder = RunFolder(run)
+    verified = folder.read_json("verify.json", derived=True)
+    pairs = [folder.read_json(f.name, derived=True) for f in sorted(run.glob("verify-*.json"))]
+    return {**result, "verify": verified, "verify_pairs": [v for v in pairs if v]}
 
 
 def render(

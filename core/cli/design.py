@@ -213,6 +213,8 @@ def report(
         console.print(table)
     if result["verify"]:
         _print_verify(result["verify"])
+    for pair in result["verify_pairs"]:
+        _print_verify(pair)
     _print_provenance(result["provenance"])
     console.print(f"plots: {', '.join(result['plots'])}")
 

@@ -68,6 +68,8 @@ def test_verify_fine_tunes_both_designs_and_reports_the_improvement(meta_policy,
     again = json.loads((run / f"verify-C_tau-{cells}-against-1-1.json").read_text())
     assert again["best_costs"] == v["best_costs"] and again["nominal_costs"] == v["nominal_costs"]
     assert again["pair"] and (run / "verify" / "1-1" / "checkpoints" / "last.pt").exists()
+    r = run_cli("report", run)  # both checks, the run's and the pair's
+    assert r.returncode == 0 and " ".join(r.stdout.split()).count("verify (") == 2
     # a folder with only a config.yaml (a cost map's) takes a pair, not a best design
     only = tmp_path / "map"
     only.mkdir()
