@@ -55,6 +55,12 @@ def verify(
     pair = design is not None or against is not None or objective is not None
     exp, summary = _run(folder, optimised=design is None or against is None)
     trained = exp  # the fine-tunes train under the run's own experiment, whatever scores them
+    scored = (folder.read_json("costmap.json", derived=True) or {}).get("objectives")
+    if scored and objective is None:
+        raise UserError(
+            f"verify {folder.path}: a cost map scores several objectives ({', '.join(scored)}); "
+            "name the one to verify with --objective."
+        )
     if objective is not None:
         known = sorted(exp.registry.kinds["objectives"])
         if objective not in known:

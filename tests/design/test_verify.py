@@ -84,6 +84,9 @@ def test_verify_fine_tunes_both_designs_and_reports_the_improvement(meta_policy,
                 "thigh_length_scale=1", "--objective", "C_tua")  # fmt: skip
     assert r.returncode == 2 and "Did you mean 'C_tau'" in r.stderr, r.stderr
     pair = ["--design", "thigh_length_scale=0.8", "--against", "thigh_length_scale=1"]
+    (only / "costmap.json").write_text(json.dumps({"objectives": ["C_v", "C_tau"]}))
+    r = run_cli("verify", only, *pair, "--iterations", 1)
+    assert r.returncode == 2 and "several objectives (C_v, C_tau)" in r.stderr
     r = run_cli("verify", only, *pair, "--iterations", 1, "--seeds", 2, "--objective", "C_v")
     assert r.returncode == 0, r.stderr
     assert "at (0.800, 1.000) against" in " ".join(r.stdout.split())
