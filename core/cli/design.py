@@ -221,7 +221,10 @@ def report(
 
 @app.command()
 def verify(
-    run_dir: Path = typer.Argument(..., help="The folder of a finished optimisation."),
+    run_dir: Path = typer.Argument(
+        ...,
+        help="A finished optimisation's folder (with --design and --against: any run or map).",
+    ),
     iterations: int = typer.Option(
         100, help="PPO updates of each fine-tune (training.num_envs x steps_per_env each)."
     ),
