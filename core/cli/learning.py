@@ -118,7 +118,12 @@ def evaluate(
             f"{r['fall_rate']:.1%}",
         )
     console.print(table)
-    for label, r in rows:  # how the joints worked
+    _print_joints(rows)
+
+
+def _print_joints(rows: list[tuple[str, dict]]) -> None:
+    """How the joints worked, per row of ``evaluate``'s table."""
+    for label, r in rows:
         roles = ", ".join(
             f"{role} {tau:.1f} N m, {r['joint_speed_rms_rad_s'][role]:.2f} rad/s"
             for role, tau in r["joint_torque_rms_nm"].items()

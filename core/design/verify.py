@@ -55,35 +55,13 @@ def verify(
     pair = design is not None or against is not None or objective is not None
     exp, summary = _run(folder, optimised=design is None or against is None)
     trained = exp  # the fine-tunes train under the run's own experiment, whatever scores them
-    scored = (folder.read_json("costmap.json", derived=True) or {}).get("objectives")
-    if scored and objective is None:
-        raise UserError(
-            f"verify {folder.path}: a cost map scores several objectives ({', '.join(scored)}); "
-            "name the one to verify with --objective."
-        )
-    if objective is not None:
-        known = sorted(exp.registry.kinds["objectives"])
-        if objective not in known:
-            raise UserError(
-                f"{given('objective', objective)}: no such objective. Installed: "
-                f"{', '.join(known)}.{did_you_mean(objective, known)}"
-            )
-        # the whole section replaced (a list is not merged): the run's options are its own
-        exp = override(exp, {"objective": [{"type": objective}]}, ("objective", objective))
+    exp = _scored_under(folder, exp, objective)
     if iterations < 1:
         raise UserError(
             f"{given('iterations', iterations)}: give at least 1 PPO update per fine-tune."
         )
-    names = exp.design_names
-    nominal = {e.name: e.nominal for e in exp.robot.design}
-    chosen = {
-        "best": _cell(exp, nominal, design, "design") if design is not None else None,
-        "nominal": _cell(exp, nominal, against, "against") if against is not None else None,
-    }
-    designs = {
-        "best": chosen["best"] or [summary["best_design"][n] for n in names],
-        "nominal": chosen["nominal"] or [summary["nominal_design"][n] for n in names],
-    }
+    designs = _designs(exp, summary, design, against)
+    fresh = _fresh_seeds(exp, seeds)  # checked before any training
     weights = {}
     for label, values in designs.items():
         tuned = fine_tune_experiment(trained, values, iterations)
@@ -91,18 +69,12 @@ def verify(
         last = _fine_tune(tuned, folder.path / "verify" / where, progress, where)
         payload = load_checkpoint(last)
         weights[label] = {"actor": payload["actor"], "critic": payload["critic"]}
-    count = exp.evaluation.verify_seeds if seeds is None else seeds
-    if count < 1:
-        raise UserError(
-            f"{given('seeds', count)}: give at least 1 fresh seed (2 or more for an interval)."
-        )
-    fresh = verify_seeds(exp.seed, count)
     scorers = {label: _scorer(exp, w) for label, w in weights.items()}
 
-    def score(pair, seed):  # each design with its own controller, on the same seed
+    def score(cells, seed):  # each design with its own controller, on the same seed
         return [
             scorers[label].evaluate([np.array(d)], seed)[0]["cost"]
-            for label, d in zip(designs, pair, strict=True)
+            for label, d in zip(designs, cells, strict=True)
         ]
 
     result = {
@@ -117,10 +89,58 @@ def verify(
         **verdict(score, designs["best"], designs["nominal"], [], fresh),
     }
     result.pop("runners_up")
-    if pair:
+    return _written(folder, result, summary if not pair else None)
+
+
+def _fresh_seeds(exp: Experiment, seeds: int | None) -> list[int]:
+    count = exp.evaluation.verify_seeds if seeds is None else seeds
+    if count < 1:
+        raise UserError(
+            f"{given('seeds', count)}: give at least 1 fresh seed (2 or more for an interval)."
+        )
+    return verify_seeds(exp.seed, count)
+
+
+def _scored_under(folder: RunFolder, exp: Experiment, objective: str | None) -> Experiment:
+    """The run's experiment scored under ``objective`` (None: its own; a cost map's folder,
+    which scores several, must name one)."""
+    scored = (folder.read_json("costmap.json", derived=True) or {}).get("objectives")
+    if scored and objective is None:
+        raise UserError(
+            f"verify {folder.path}: a cost map scores several objectives ({', '.join(scored)}); "
+            "name the one to verify with --objective."
+        )
+    if objective is None:
+        return exp
+    known = sorted(exp.registry.kinds["objectives"])
+    if objective not in known:
+        raise UserError(
+            f"{given('objective', objective)}: no such objective. Installed: "
+            f"{', '.join(known)}.{did_you_mean(objective, known)}"
+        )
+    # the whole section replaced (a list is not merged): the run's options are its own
+    return override(exp, {"objective": [{"type": objective}]}, ("objective", objective))
+
+
+def _designs(exp: Experiment, summary: dict, design, against) -> dict[str, list[float]]:
+    """The two designs: ``design`` in the best's place, ``against`` in the nominal's."""
+    names, nominal = exp.design_names, {e.name: e.nominal for e in exp.robot.design}
+    return {
+        "best": _cell(exp, nominal, design, "design")
+        if design is not None
+        else [summary["best_design"][n] for n in names],
+        "nominal": _cell(exp, nominal, against, "against")
+        if against is not None
+        else [summary["nominal_design"][n] for n in names],
+    }
+
+
+def _written(folder: RunFolder, result: dict, summary: dict | None) -> dict:
+    """``verify.json`` for the run's own check (``summary`` given), else the pair's file."""
+    if summary is None:
         result["pair"] = True
-        cells = f"{_label(designs['best'])}-against-{_label(designs['nominal'])}"
-        name = f"verify-{exp.objective_names[0]}-{cells}.json"
+        cells = f"{_label(result['best_design'])}-against-{_label(result['nominal_design'])}"
+        name = f"verify-{result['objective']}-{cells}.json"
     else:
         result["meta_verdict"] = summary.get("verdict", {}).get("improvement_percent")
         name = "verify.json"
