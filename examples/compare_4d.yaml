@@ -1,9 +1,10 @@
 # Meta against naive at equal samples in the 4-D space: the Reptile meta-policy
-# custom_quadruped-4d and the naive policy custom_quadruped-4d-naive (both went on from the
-# naive 4-D run's update 300 with about equal samples, 7.5M and 7.68M) on 16 designs drawn
-# by Latin hypercube over lengths and gears (a 5-point grid would be 625 designs), each
-# before and after the same 5 adaptation updates, on 2 seeds of 32 episodes of 20 s; flat
-# ground. About 14 minutes on 2 cores:
+# custom_quadruped-4d and the naive policy custom_quadruped-4d-naive (each from the naive
+# 4-D run, then two stages under the relief lift, the mean of late checkpoints; 84.2M and
+# 84.5M samples in all) on 16 designs drawn by Latin hypercube over lengths and gears (a
+# 5-point grid would be 625 designs), each before and after the same 5 adaptation updates,
+# on 2 seeds of 32 episodes of 20 s; flat ground (--terrain hills:mid or steps:mid for
+# rough ground). About 20 minutes on 2 cores:
 #   legforge compare examples/compare_4d.yaml
 robot:
   type: custom_quadruped

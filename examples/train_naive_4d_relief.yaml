@@ -1,7 +1,7 @@
 # Stage 1 of the 4-D (lengths and gears) policies for rough ground, its naive twin:
-# custom_quadruped-4d-naive fine-tuned under the relief lift (500 PPO updates, 12.8M
-# samples), the recipe of the 2-D pair (MODELS.md). The shipped weights are the mean of
-# both stages' late checkpoints.
+# the naive 4-D run (examples/train_naive_4d_terrain.yaml) fine-tuned under the relief
+# lift (500 PPO updates, 12.8M samples), the recipe of the 2-D pair (MODELS.md). The
+# shipped custom_quadruped-4d-naive is the mean of both stages' late checkpoints.
 #   legforge train examples/train_naive_4d_relief.yaml \
 #     --out ~/legforge-runs/naive-4d-relief/run
 robot:
@@ -27,5 +27,5 @@ training:
     - {type: flat}
     - {type: hills}
     - {type: steps}
-  init_policy: custom_quadruped-4d-naive
+  init_policy: ~/legforge-runs/naive-4d-terrain/checkpoints/model_600.pt  # its last update
 seed: 0

@@ -1,7 +1,7 @@
 # Stage 2 of the 4-D (lengths and gears) policies for rough ground, its naive twin: stage
 # 1 fine-tuned under the relief lift (500 PPO updates, 12.8M samples, half its robots on
-# steps), the recipe of the 2-D pair (MODELS.md). The shipped weights are the mean of both
-# stages' late checkpoints.
+# steps), the recipe of the 2-D pair (MODELS.md). The shipped custom_quadruped-4d-naive is
+# the mean of both stages' late checkpoints.
 #   legforge train examples/train_naive_4d_relief_steps.yaml \
 #     --out ~/legforge-runs/naive-4d-relief-steps/run
 robot:

@@ -1,7 +1,7 @@
 # Stage 1 of the 4-D (lengths and gears) policies for rough ground, the meta-policy:
-# custom_quadruped-4d fine-tuned under the relief lift (34 outer updates, 12.75M samples),
-# the recipe of the 2-D pair (MODELS.md). The shipped weights are the mean of both stages'
-# late checkpoints.
+# the flat-ground Reptile meta-policy (examples/train_reptile_4d.yaml's run) fine-tuned
+# under the relief lift (34 outer updates, 12.75M samples), the recipe of the 2-D pair
+# (MODELS.md). The shipped custom_quadruped-4d is the mean of both stages' late checkpoints.
 #   legforge train examples/train_reptile_4d_relief.yaml \
 #     --out ~/legforge-runs/reptile-4d-relief/run
 robot:
@@ -29,5 +29,5 @@ training:
     - {type: flat}
     - {type: hills}
     - {type: steps}
-  init_policy: custom_quadruped-4d
+  init_policy: ~/legforge-runs/reptile-4d  # the flat-ground meta stage's run folder
 seed: 0

@@ -1,6 +1,7 @@
 role: naive
-summary: 'Plain PPO over thigh and shank scale and hip and knee gear ratios on flat ground, hills
-  and steps: the naive twin of custom_quadruped-4d at about equal samples.'
+summary: 'Plain PPO over thigh and shank scale and hip and knee gear ratios on flat ground, hills and
+  steps, fine-tuned in two stages under the relief lift, the mean of both stages'' late checkpoints: the
+  naive twin of custom_quadruped-4d at about equal samples.'
 lineage:
 - file: examples/train_naive_2d.yaml
   command: legforge train examples/train_naive_2d.yaml --out ~/legforge-runs/naive-2d
@@ -11,8 +12,15 @@ lineage:
 - file: examples/train_naive_4d_terrain.yaml
   command: legforge train examples/train_naive_4d_terrain.yaml --out ~/legforge-runs/naive-4d-terrain
   samples: 15360000
+- file: examples/train_naive_4d_relief.yaml
+  command: legforge train examples/train_naive_4d_relief.yaml --out ~/legforge-runs/naive-4d-relief/run
+  samples: 12800000
+- file: examples/train_naive_4d_relief_steps.yaml
+  command: legforge train examples/train_naive_4d_relief_steps.yaml --out ~/legforge-runs/naive-4d-relief-steps/run
+  samples: 12800000
+- command: legforge average ~/legforge-runs/naive-4d-relief/run/checkpoints/model_{300..500..10}.pt ~/legforge-runs/naive-4d-relief-steps/run/checkpoints/model_{300..500..10}.pt
+    --out core/policies/custom_quadruped-4d-naive.pt
 figures:
-- what: flat ground, 16 Latin-hypercube designs, steady velocity error after adaptation (mean
-    / worst)
+- what: flat ground, 16 Latin-hypercube designs, steady velocity error after adaptation (mean / worst)
   value: 0.105 / 0.127 m/s
   command: legforge compare examples/compare_4d.yaml

@@ -1,6 +1,8 @@
 role: meta
-summary: The Reptile meta-policy over thigh and shank scale and hip and knee gear ratios on flat
-  ground, hills and steps.
+summary: 'The Reptile meta-policy over thigh and shank scale and hip and knee gear ratios on flat ground,
+  hills and steps: the flat-ground meta-policy fine-tuned in two Reptile stages under the relief lift
+  (feet that follow the ground, a swing that lifts with the relief), the mean of both stages'' late outer
+  updates.'
 twin: custom_quadruped-4d-naive
 lineage:
 - file: examples/train_naive_2d.yaml
@@ -16,9 +18,17 @@ lineage:
 - file: examples/train_reptile_4d.yaml
   command: legforge train examples/train_reptile_4d.yaml --out ~/legforge-runs/reptile-4d
   samples: 7500000
+- file: examples/train_reptile_4d_relief.yaml
+  command: legforge train examples/train_reptile_4d_relief.yaml --out ~/legforge-runs/reptile-4d-relief/run
+  samples: 12750000
+- file: examples/train_reptile_4d_relief_steps.yaml
+  command: legforge train examples/train_reptile_4d_relief_steps.yaml --out ~/legforge-runs/reptile-4d-relief-steps/run
+  samples: 12750000
+- command: legforge average ~/legforge-runs/reptile-4d-relief/run/checkpoints/model_{17..34}.pt ~/legforge-runs/reptile-4d-relief-steps/run/checkpoints/model_{17..34}.pt
+    --out core/policies/custom_quadruped-4d.pt
 figures:
-- what: flat ground, 16 Latin-hypercube designs, 2 seeds of 32 episodes, mean reward per step
-    after adaptation against the naive twin's
+- what: flat ground, 16 Latin-hypercube designs, 2 seeds of 32 episodes, mean reward per step after adaptation
+    against the naive twin's
   value: ahead by the mean at 16 of 16 (beyond the interval at 7), behind at none
   command: legforge compare examples/compare_4d.yaml
 - what: flat ground, 16 designs, steady velocity error after adaptation (mean / worst)
