@@ -4,7 +4,7 @@
 # 84.5M samples in all) on 16 designs drawn by Latin hypercube over lengths and gears (a
 # 5-point grid would be 625 designs), each before and after the same 5 adaptation updates,
 # on 2 seeds of 32 episodes of 20 s; flat ground (--terrain hills:mid or steps:mid for
-# rough ground). About 20 minutes on 2 cores:
+# rough ground). About 20-25 minutes a terrain on 2 cores:
 #   legforge compare examples/compare_4d.yaml
 robot:
   type: custom_quadruped
