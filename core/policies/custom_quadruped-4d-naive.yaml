@@ -22,5 +22,8 @@ lineage:
     --out core/policies/custom_quadruped-4d-naive.pt
 figures:
 - what: flat ground, 16 Latin-hypercube designs, steady velocity error after adaptation (mean / worst)
-  value: 0.105 / 0.127 m/s
+  value: 0.101 / 0.129 m/s
   command: legforge compare examples/compare_4d.yaml
+- what: mid steps, 16 designs, 2 seeds of 32 episodes, falls after adaptation (mean / worst)
+  value: 20.9% / 57.8%
+  command: legforge compare examples/compare_4d.yaml --terrain steps:mid

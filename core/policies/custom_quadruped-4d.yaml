@@ -27,10 +27,25 @@ lineage:
 - command: legforge average ~/legforge-runs/reptile-4d-relief/run/checkpoints/model_{17..34}.pt ~/legforge-runs/reptile-4d-relief-steps/run/checkpoints/model_{17..34}.pt
     --out core/policies/custom_quadruped-4d.pt
 figures:
+- what: mid steps, nominal design, 800 episodes (two seed sets of 400), falls
+  value: '4.0% (the flat-ground stage: 31.0%)'
+  command: legforge evaluate --policy custom_quadruped-4d --terrain steps:mid --episodes 400 --seed S
+    --json
 - what: flat ground, 16 Latin-hypercube designs, 2 seeds of 32 episodes, mean reward per step after adaptation
     against the naive twin's
-  value: ahead by the mean at 16 of 16 (beyond the interval at 7), behind at none
+  value: ahead by the mean at 16 of 16 (beyond the interval at 9), behind at none
   command: legforge compare examples/compare_4d.yaml
+- what: mid hills, 16 Latin-hypercube designs, 2 seeds of 32 episodes, mean reward per step after adaptation
+    against the naive twin's
+  value: ahead by the mean at 15 of 16 (beyond the interval at 2), behind at none
+  command: legforge compare examples/compare_4d.yaml --terrain hills:mid
+- what: mid steps, 16 Latin-hypercube designs, 2 seeds of 32 episodes, mean reward per step after adaptation
+    against the naive twin's
+  value: ahead by the mean at 16 of 16 (beyond the interval at 3), behind at none
+  command: legforge compare examples/compare_4d.yaml --terrain steps:mid
 - what: flat ground, 16 designs, steady velocity error after adaptation (mean / worst)
-  value: 0.090 / 0.101 m/s
+  value: 0.081 / 0.101 m/s
   command: legforge compare examples/compare_4d.yaml
+- what: mid hills, nominal design, 200 episodes, falls
+  value: 0.0%
+  command: legforge evaluate --policy custom_quadruped-4d --terrain hills:mid --episodes 200 --json
