@@ -27,3 +27,6 @@ figures:
 - what: mid steps, 16 designs, 2 seeds of 32 episodes, falls after adaptation (mean / worst)
   value: 20.9% / 57.8%
   command: legforge compare examples/compare_4d.yaml --terrain steps:mid
+- what: mid steps, nominal design, 400 episodes, falls
+  value: '10.8% (custom_quadruped-4d: 3.0% on the same seeds)'
+  command: legforge evaluate --policy custom_quadruped-4d-naive --terrain steps:mid --episodes 400 --json
