@@ -11,6 +11,7 @@ them, and an experiment without ``policy:`` takes the meta-policy whose card fit
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Literal
 
 import yaml
@@ -101,6 +102,8 @@ def fit_problems(card: dict, exp) -> list[str]:
     problems = []
     if card["robot"] != exp.robot.type:
         problems.append(f"it is for robot {card['robot']}")
+    elif card["robot_options"].get("file", None) != getattr(exp.robot, "file", None):
+        problems.append(f"it is for the model file {card['robot_options']['file']}")
     names = [d["name"] for d in card["design_space"]]
     if names != exp.design_names:
         problems.append(f"it was trained over ({', '.join(names)})")
@@ -137,6 +140,12 @@ def auto_policy(exp, source: str = "the experiment") -> str:
     )
 
 
+def robot_label(card: dict) -> str:
+    """The robot a described policy is for: its plugin, and the model file it reads."""
+    file = card["robot_options"].get("file")
+    return f"{card['robot']} ({Path(file).name})" if file else card["robot"]
+
+
 def markdown_table() -> str:
     """MODELS.md's table of shipped policies, one row per card."""
     rows = [
@@ -150,7 +159,7 @@ def markdown_table() -> str:
         figure = next(iter(c.get("figures", [])), None)
         said = f"{figure['what']}: {figure['value']} (`{figure['command']}`)" if figure else ""
         rows.append(
-            f"| `{name}` | {c['role']} | {c['robot']}: {space} | {', '.join(c['terrains'])} "
+            f"| `{name}` | {c['role']} | {robot_label(c)}: {space} | {', '.join(c['terrains'])} "
             f"| {c['samples'] / 1e6:.1f}M | {c['summary']}{twin} | {said} |"
         )
     return "\n".join(rows) + "\n"
