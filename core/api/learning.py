@@ -110,6 +110,10 @@ class TrainingEnv(Protocol):
     def set_designs(self, designs: np.ndarray) -> None:
         """Every robot onto its row of ``designs (num_envs, D)``, reset."""
 
+    def state_dict(self) -> dict:
+        """Every environment as it is now (physics, designs, commands, episode clocks and
+        random streams): what ``TrainingContext.adapt(..., start=)`` goes on from."""
+
 
 class TrainingContext(Protocol):
     """One training, as ``TrainingAlgorithm.iteration`` sees it."""
@@ -128,11 +132,19 @@ class TrainingContext(Protocol):
     def designs_at(self, u: np.ndarray) -> np.ndarray:
         """The designs at uniforms ``u (n, D)`` in [0, 1) of the design space's box."""
 
-    def adapt(self, weights: dict, design: np.ndarray, updates: int, learning_rate: float):
-        """Every robot onto ``design``; the learner from ``weights`` with a fresh optimiser,
-        adapting what ``exp.adaptation.parameters`` names, takes ``updates`` updates (the
-        scoring's adaptation). Returns their ``Stats``; the adapted weights are
-        ``learner.state()``."""
+    def adapt(
+        self,
+        weights: dict,
+        design: np.ndarray,
+        updates: int,
+        learning_rate: float,
+        start: dict | None = None,
+    ):
+        """Every robot onto ``design``, reset (or, with ``start``, an ``env.state_dict()``,
+        the environments put back as they were, their episodes going on); the learner from
+        ``weights`` with a fresh optimiser, adapting what ``exp.adaptation.parameters``
+        names, takes ``updates`` updates (the scoring's adaptation). Returns their
+        ``Stats``; the adapted weights are ``learner.state()``."""
 
 
 class AdaptationContext(Protocol):

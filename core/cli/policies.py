@@ -34,13 +34,11 @@ def policies(
     elif name:
         _show(cards[0])
     else:
-        from legforge.learn.cards import robot_label
-
         rows = [
             (
                 c["name"],
                 c["role"],
-                robot_label(c),
+                c["robot_label"],
                 f"{len(c['design_space'])}-D",
                 ", ".join(dict.fromkeys(c["terrains"])),
                 f"{c['samples'] / 1e6:.1f}M",

@@ -82,6 +82,8 @@ def describe(name: str) -> dict:
         "name": name,
         **card.model_dump(exclude_none=True),
         "robot": robot.get("type"),
+        "robot_label": robot.get("type")
+        + (f" ({Path(robot['file']).name})" if robot.get("file") else ""),
         "robot_options": {k: v for k, v in robot.items() if k not in ("type", "design")},
         "design_space": payload["design_space"],
         "terrains": list(  # once each, in training order
@@ -140,12 +142,6 @@ def auto_policy(exp, source: str = "the experiment") -> str:
     )
 
 
-def robot_label(card: dict) -> str:
-    """The robot a described policy is for: its plugin, and the model file it reads."""
-    file = card["robot_options"].get("file")
-    return f"{card['robot']} ({Path(file).name})" if file else card["robot"]
-
-
 def markdown_table() -> str:
     """MODELS.md's table of shipped policies, one row per card."""
     rows = [
@@ -159,7 +155,7 @@ def markdown_table() -> str:
         figure = next(iter(c.get("figures", [])), None)
         said = f"{figure['what']}: {figure['value']} (`{figure['command']}`)" if figure else ""
         rows.append(
-            f"| `{name}` | {c['role']} | {robot_label(c)}: {space} | {', '.join(c['terrains'])} "
+            f"| `{name}` | {c['role']} | {c['robot_label']}: {space} | {', '.join(c['terrains'])} "
             f"| {c['samples'] / 1e6:.1f}M | {c['summary']}{twin} | {said} |"
         )
     return "\n".join(rows) + "\n"

@@ -103,10 +103,17 @@ class TrainingRun:
         """The designs at uniforms ``u (n, D)`` in [0, 1) of the design space's box."""
         return designs_at(self.factory, u)
 
-    def adapt(self, weights: dict, design, updates: int, learning_rate: float) -> list[Stats]:
-        """Every robot onto ``design``; from ``weights`` with a fresh Adam, ``updates`` PPO
-        updates of what ``adaptation.parameters`` names, on a seed from the run's stream."""
-        self.env.set_designs(np.tile(design, (self.env.num_envs, 1)))
+    def adapt(
+        self, weights: dict, design, updates: int, learning_rate: float, start=None
+    ) -> list[Stats]:
+        """Every robot onto ``design`` (or, from ``start``, an ``env.state_dict()``, the
+        environments as they were: their episodes go on); from ``weights`` with a fresh
+        Adam, ``updates`` PPO updates of what ``adaptation.parameters`` names, on a seed
+        from the run's stream."""
+        if start is None:
+            self.env.set_designs(np.tile(design, (self.env.num_envs, 1)))
+        else:
+            self.env.load_state_dict(start)
         prepare(self.learner, weights, learning_rate, self.exp.adaptation.parameters)
         seed = int(self.rng.integers(2**31))
         batched = self.exp.adaptation.batched

@@ -378,6 +378,7 @@ class BatchEnv:
         self.design_unit = np.stack([self.factory.to_unit(d) for d in designs])
         self._read_models()
         self.backend.set_state(state["physics"].numpy())
+        self.backend.forward()  # positions, contacts and sensors of the state put back
         self.backend.sync_warnings()
         self.episode_length_buf[:] = state["episode_length"]
         for key, value in state["commands"].items():

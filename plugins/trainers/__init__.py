@@ -24,11 +24,12 @@ from __future__ import annotations
 from typing import Literal
 
 import torch
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from legforge import hookimpl
 from legforge.api import PluginConfig, Stats, TrainingAlgorithm, TrainingContext
 from legforge.plugins.trainers.replay import DesignReplay, fall_score
+from legforge.plugins.trainers.slots import TaskSlots
 
 
 class Specialised(TrainingAlgorithm):
@@ -96,6 +97,26 @@ class MetaConfig(PluginConfig):
     replay_temperature: float = Field(
         0.3, gt=0, description="Rank prioritisation temperature (lower: the worst designs more)."
     )
+    task_episodes: Literal["reset", "continue"] = Field(
+        "reset",
+        description="Where a task's robots start: reset onto its design (each task trains "
+        "on an episode's first inner_steps x steps_per_env steps), or continue: each of the "
+        "meta_batch task slots keeps its design for redraw_every outer updates and its "
+        "robots' episodes go on from one outer update to the next, so that the inner "
+        "updates see whole episodes, as the scoring does (plugins/trainers/slots.py).",
+    )
+    redraw_every: int = Field(
+        4, ge=1, description="With task_episodes: continue, outer updates a slot keeps its design."
+    )
+
+    @model_validator(mode="after")
+    def _one_way_to_draw_tasks(self):
+        if self.task_episodes == "continue" and self.design_sampling == "replay":
+            raise ValueError(
+                "task_episodes: continue keeps each task slot's design for redraw_every "
+                "outer updates; it does not combine with design_sampling: replay (use one)"
+            )
+        return self
 
 
 class MetaAlgorithm(TrainingAlgorithm):
@@ -112,23 +133,41 @@ class MetaAlgorithm(TrainingAlgorithm):
             if c.design_sampling == "replay"
             else None
         )
+        self.slots = (
+            TaskSlots(c.meta_batch, c.redraw_every) if c.task_episodes == "continue" else None
+        )
 
     def state_dict(self) -> dict:
-        return {"replay": self.replay.state_dict()} if self.replay is not None else {}
+        state = {"replay": self.replay.state_dict()} if self.replay is not None else {}
+        return state | ({"slots": self.slots.state_dict()} if self.slots is not None else {})
 
     def load_state_dict(self, state: dict) -> None:
         if self.replay is not None:
             self.replay.load_state_dict(state.get("replay", {}))
+        if self.slots is not None:
+            self.slots.load_state_dict(state.get("slots", {}))
 
 
-def meta_update(
-    run: TrainingContext, meta: MetaConfig, task_step, replay: DesignReplay | None = None
-) -> Stats:
-    """One outer update: for each of M sampled designs (uniform, or drawn by ``replay``),
-    K inner PPO updates from theta (the scoring's adaptation: a fresh Adam);
-    ``task_step(theta, adapted) -> (start, end)`` says which displacement of that task
-    moves theta; theta += beta * mean(end - start). Normaliser statistics are taken from
-    the last task."""
+def _tasks(run: TrainingContext, meta: MetaAlgorithm):
+    """One outer update's designs, each one's replay-buffer slot (-1: none) and the state
+    its robots go on from (None: reset onto it)."""
+    m_tasks = meta.config.meta_batch
+    designs, buffer_slots, starts = run.sample_designs(m_tasks), [-1] * m_tasks, [None] * m_tasks
+    if meta.replay is not None:
+        designs, buffer_slots = meta.replay.draw(run.rng, designs)
+    elif meta.slots is not None:
+        designs, starts = meta.slots.draw(designs)
+    return designs, buffer_slots, starts
+
+
+def meta_update(run: TrainingContext, meta: MetaAlgorithm, task_step) -> Stats:
+    """One outer update: for each of M designs (uniform, drawn by the replay, or the task
+    slots' with their episodes under way), K inner PPO updates from theta (the scoring's
+    adaptation: a fresh Adam); ``task_step(theta, adapted) -> (start, end)`` says which
+    displacement of that task moves theta; theta += beta * mean(end - start). Normaliser
+    statistics are taken from the last task."""
+    config, replay, slots = meta.config, meta.replay, meta.slots
+    designs, buffer_slots, starts = _tasks(run, meta)
     learner = run.learner
     theta = learner.state()
     names = learner.parameter_names()
@@ -137,23 +176,25 @@ def meta_update(
         for part in ("actor", "critic")
     }
     total = Stats()
-    designs, slots = run.sample_designs(meta.meta_batch), [-1] * meta.meta_batch
-    if replay is not None:
-        designs, slots = replay.draw(run.rng, designs)
-    for design, slot in zip(designs, slots, strict=True):
-        inner = run.adapt(theta, design, meta.inner_steps, meta.inner_learning_rate)
+    m_tasks = config.meta_batch
+    for m, design in enumerate(designs):
+        inner = run.adapt(
+            theta, design, config.inner_steps, config.inner_learning_rate, start=starts[m]
+        )
         for s in inner:
             total.add(s)
         if replay is not None:
-            replay.record(design, slot, fall_score(inner))
+            replay.record(design, buffer_slots[m], fall_score(inner))
+        if slots is not None:
+            slots.record(m, run.env.state_dict())
         start, end = task_step(theta, learner.state(), total)
         for part in ("actor", "critic"):
             for k in names[part]:
-                deltas[part][k] += (end[part][k] - start[part][k]) / meta.meta_batch
+                deltas[part][k] += (end[part][k] - start[part][k]) / m_tasks
     new = learner.state()
     for part in ("actor", "critic"):
         for k in names[part]:
-            new[part][k] = theta[part][k] + meta.outer_step * deltas[part][k]
+            new[part][k] = theta[part][k] + config.outer_step * deltas[part][k]
     learner.train_only("all")
     learner.load(new, optimizer=False)
     return total
@@ -174,7 +215,7 @@ class FOMAML(MetaAlgorithm):
             total.add(learner.iteration())  # a fresh rollout with theta_i', one PPO step
             return adapted, learner.state()
 
-        total = meta_update(run, self.config, post_adaptation_step, self.replay)
+        total = meta_update(run, self, post_adaptation_step)
         return total.mean_over(self.config.meta_batch * (self.config.inner_steps + 1))
 
 
@@ -185,9 +226,7 @@ class Reptile(MetaAlgorithm):
     cuts_episodes = True
 
     def iteration(self, run: TrainingContext) -> Stats:
-        total = meta_update(
-            run, self.config, lambda theta, adapted, total: (theta, adapted), self.replay
-        )
+        total = meta_update(run, self, lambda theta, adapted, total: (theta, adapted))
         return total.mean_over(self.config.meta_batch * self.config.inner_steps)
 
 
