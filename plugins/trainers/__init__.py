@@ -185,9 +185,9 @@ def meta_update(run: TrainingContext, meta: MetaAlgorithm, task_step) -> Stats:
             total.add(s)
         if replay is not None:
             replay.record(design, buffer_slots[m], fall_score(inner))
-        if slots is not None:
-            slots.record(m, run.env.state_dict())
         start, end = task_step(theta, learner.state(), total)
+        if slots is not None:  # after the task's last rollout (FOMAML takes one more)
+            slots.record(m, run.env.state_dict())
         for part in ("actor", "critic"):
             for k in names[part]:
                 deltas[part][k] += (end[part][k] - start[part][k]) / m_tasks
