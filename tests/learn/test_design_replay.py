@@ -4,10 +4,10 @@ import numpy as np
 import torch
 
 from legforge.learn.checkpoints import load_checkpoint
-from legforge.learn.training import TrainingRun, open_run, train
+from legforge.learn.training import open_run, train
 from legforge.plugins.trainers.replay import DesignReplay
 
-from .test_learning import tiny  # noqa: F401 - the fixture
+from .test_learning import resumed_after_one_update, tiny  # noqa: F401 - the fixture
 
 
 def test_the_replay_favours_the_designs_that_fall_and_keeps_the_worst():
@@ -49,14 +49,7 @@ def test_a_replay_training_resumes_bit_for_bit(tiny, tmp_path):  # noqa: F811
     state = load_checkpoint(whole / "checkpoints" / "model_1.pt")["algorithm_state"]["replay"]
     assert state["designs"].shape == (2, 2) and state["draws"] == 2  # full after one update
     # killed after update 1, resumed: the same weights and buffer at the end
-    part, _ = open_run(exp, path, tmp_path / "part", None)
-    run = TrainingRun(exp, part)
-    run.step()
-    run.save()
-    _, payload = open_run(exp, path, None, part)
-    resumed = TrainingRun(exp, part, resume=payload)
-    resumed.step()
-    resumed.step()
+    resumed = resumed_after_one_update(exp, path, tmp_path / "part")
     end = load_checkpoint(whole)
     for key, value in end["actor"].items():
         assert torch.equal(resumed.learner.state()["actor"][key], value), key

@@ -57,6 +57,20 @@ def tiny(tmp_path):
     return make
 
 
+def resumed_after_one_update(exp, path, folder: Path) -> TrainingRun:
+    """A training killed after its first update and resumed from its checkpoint, then
+    stepped to ``exp.training.iterations`` (to compare with the run never killed)."""
+    part, _ = open_run(exp, path, folder, None)
+    run = TrainingRun(exp, part)
+    run.step()
+    run.save()
+    _, payload = open_run(exp, path, None, part)
+    resumed = TrainingRun(exp, part, resume=payload)
+    while resumed.iteration < exp.training.iterations:
+        resumed.step()
+    return resumed
+
+
 @pytest.mark.parametrize("mode", ["specialised", "naive", "fomaml"])
 def test_each_mode_trains_and_checkpoints(mode, tiny, tmp_path):
     path, exp = tiny()

@@ -9,7 +9,7 @@ from legforge.learn.checkpoints import load_checkpoint
 from legforge.learn.training import TrainingRun, open_run
 from legforge.plugins.trainers.slots import TaskSlots
 
-from .test_learning import tiny  # noqa: F401
+from .test_learning import resumed_after_one_update, tiny  # noqa: F401
 
 
 def test_a_slot_keeps_its_design_for_its_updates_and_staggers_the_renewals():
@@ -47,14 +47,7 @@ def test_continued_tasks_go_on_with_their_episodes_and_resume_bit_for_bit(tiny, 
     # start) renewed at update 3, its robots reset onto a new design
     run.save()
     # killed after update 1, resumed: the same weights and slots at the end
-    part, _ = open_run(exp, path, tmp_path / "part", None)
-    first = TrainingRun(exp, part)
-    first.step()
-    first.save()
-    _, payload = open_run(exp, path, None, part)
-    resumed = TrainingRun(exp, part, resume=payload)
-    resumed.step()
-    resumed.step()
+    resumed = resumed_after_one_update(exp, path, tmp_path / "part")
     end = load_checkpoint(whole)
     for key, value in end["actor"].items():
         assert torch.equal(resumed.learner.state()["actor"][key], value), key
