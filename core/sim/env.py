@@ -219,6 +219,11 @@ class BatchEnv:
         self.qvel[ids] = 0.0
         self.ctrl[ids] = 0.0
         self.backend.forward(ids)
+        if self.xpos is not self.backend.xpos:  # put back from a state: these rows are new
+            self.xpos[ids], self.sensordata[ids] = (
+                self.backend.xpos[ids],
+                self.backend.sensordata[ids],
+            )
         self.spawn_xy[ids] = xy
         self.rows.start(ids, xy, yaw)
         self.episode_length_buf[ids] = 0
@@ -269,6 +274,7 @@ class BatchEnv:
         tau, qd, power, failed = self.backend.control(
             self.q_des, self.drive, self.substeps, self.control_log
         )
+        self.xpos, self.sensordata = self.backend.xpos, self.backend.sensordata  # live again
         self.tau = tau
         self.episode_length_buf += 1
         diverged = failed | self.backend.diverged()
@@ -355,6 +361,12 @@ class BatchEnv:
         c, r = self.commands, self.rows
         return {
             "physics": torch.from_numpy(self.backend.get_state()),
+            # positions and sensors as the last physics step left them (they lag its state
+            # by that step, as MuJoCo computes them before integrating): what the next
+            # observation and ground-following target read
+            "derived": {
+                k: torch.from_numpy(np.array(getattr(self, k))) for k in ("xpos", "sensordata")
+            },
             "designs": torch.from_numpy(self.designs.copy()),
             "foot_friction": torch.from_numpy(np.array(self.foot_friction)),
             "episode_length": self.episode_length_buf.clone(),
@@ -378,7 +390,11 @@ class BatchEnv:
         self.design_unit = np.stack([self.factory.to_unit(d) for d in designs])
         self._read_models()
         self.backend.set_state(state["physics"].numpy())
-        self.backend.forward()  # positions, contacts and sensors of the state put back
+        if "derived" in state:  # read from copies until the next physics step
+            self.xpos = state["derived"]["xpos"].numpy().copy()
+            self.sensordata = state["derived"]["sensordata"].numpy().copy()
+        else:  # a checkpoint from before they were kept: computed from the state
+            self.backend.forward()
         self.backend.sync_warnings()
         self.episode_length_buf[:] = state["episode_length"]
         for key, value in state["commands"].items():
@@ -393,7 +409,7 @@ class BatchEnv:
 
     def robot_state(self, rows=slice(None)) -> RobotState:
         """The robot state of environments ``rows`` (all by default), as the physics is now."""
-        return RobotState.read(self.backend, self.at, self.ground, self.commands.cmd, rows)
+        return RobotState.read(self, self.at, self.ground, self.commands.cmd, rows)
 
     def get_observations(self, state: RobotState | None = None) -> TensorDict:
         s = self.robot_state() if state is None else state

@@ -85,8 +85,9 @@ class RobotState:
 
     @classmethod
     def read(cls, sim, at: Addresses, ground, cmd: np.ndarray, rows=slice(None)) -> RobotState:
-        """The state of simulations ``rows`` of backend ``sim`` under commands ``cmd``
-        (all environments')."""
+        """The state of simulations ``rows`` of ``sim`` (a backend, or the environment with
+        its arrays as a saved state put them back) under commands ``cmd`` (all
+        environments')."""
         qpos, qvel, sensors = sim.qpos[rows], sim.qvel[rows], sim.sensordata[rows]
         quat = qpos[:, 3:7].copy()
         v_b = quat_rotate_inverse(quat, qvel[:, 0:3])

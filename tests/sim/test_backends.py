@@ -83,6 +83,33 @@ def test_the_environment_gives_the_same_episodes_on_either_backend():
     assert torch.equal(s1["physics"], s2["physics"])  # a checkpoint moves between them
 
 
+@pytest.mark.parametrize("name", ["mujoco_batch", "mujoco_serial"])
+def test_an_environment_put_back_from_its_state_goes_on_as_it_did(name):
+    """``load_state_dict(state_dict())`` restores what the next steps read (feet positions
+    and contact sensors included, which lag the physics state by one step): on hills, under
+    the ground-following generator, the same actions give the same episodes to the bit."""
+    from legforge.config.environment import EnvironmentConfig
+
+    env = make_env(num_envs=4, seed=3, terrain="hills", backend={"type": name})
+    env.environment = EnvironmentConfig(preset="stride", follow_ground=True)
+    torch.manual_seed(0)
+    for _ in range(15):
+        env.step(torch.randn(4, env.num_actions))
+    saved, actions = env.state_dict(), torch.randn(20, 4, env.num_actions)
+
+    def episodes():
+        out = [env.get_observations()["policy"].clone()]
+        for a in actions:
+            obs, r, d, _ = env.step(a)
+            out += [obs["policy"].clone(), r.clone(), d.clone()]
+        return out
+
+    first = episodes()
+    env.load_state_dict(saved)
+    for a, b in zip(first, episodes(), strict=True):
+        assert torch.equal(a, b)
+
+
 def test_an_experiment_names_its_backend():
     exp = experiment_model().model_validate({**_valid(), "backend": {"type": "mujoco_serial"}})
     model = mujoco.MjModel.from_xml_string("<mujoco><worldbody/></mujoco>")
