@@ -28,12 +28,13 @@ def normalise(text: str, run_dir: str = "") -> str:
 
 
 # The README's quickstart block was printed under the default numeric path (kernels pinned
-# to AVX2, fp32) on a CPU without AVX-512. Where this machine computes the same way it must
-# be equal to the digit. Elsewhere (LEGFORGE_KERNELS=native, a CPU with AVX-512 whose
-# pinned path is expected, not yet measured, to agree) every line must have the README's
-# form and the answer lie within what a different numeric path was measured to move it
-# (up to 0.105 in a scale and 4% in a cost: RELIABILITY.md, "Same seed, same answer"),
-# with room to spare: 0.15 and 10%.
+# to AVX2, fp32) on a CPU without AVX-512, with the MuJoCo version the README names. Where
+# this machine computes the same way it must be equal to the digit. Elsewhere
+# (LEGFORGE_KERNELS=native, a CPU with AVX-512 whose pinned path is expected, not yet
+# measured, to agree, another MuJoCo) every line must have the README's form and the answer
+# lie within what a different numeric path was measured to move it (up to 0.105 in a scale
+# and 4% in a cost: RELIABILITY.md, "Same seed, same answer"), with room to spare: 0.15 and
+# 10%.
 DESIGN_TOLERANCE = 0.15
 COST_TOLERANCE = 0.10
 
@@ -46,9 +47,13 @@ def answer(text: str) -> tuple[list[float], float, float]:
 
 
 def computes_as_the_readme() -> bool:
+    import mujoco
+
     from legforge.numerics import cpu_flags, pin
 
-    return pin()["pinned"] and "avx512f" not in cpu_flags()
+    printed_under = re.search(r"with MuJoCo (\d+\.\d+\.\d+)", README).group(1)
+    pinned = pin()["pinned"] and "avx512f" not in cpu_flags()
+    return pinned and mujoco.__version__ == printed_under
 
 
 def test_readme_quickstart_output_is_what_the_quickstart_prints(tmp_path):

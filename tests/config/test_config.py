@@ -5,7 +5,7 @@ import pytest
 from legforge.api.errors import ExperimentError
 from legforge.config.loader import load_experiment
 
-from ..conftest import EXAMPLES, VALID, run_cli
+from ..conftest import VALID, example_files, run_cli
 
 
 def test_valid_file_resolves_design_defaults(write_yaml):
@@ -25,7 +25,7 @@ def test_validate_prints_one_line_summary(write_yaml):
     assert "valid" in result.stdout and "custom_quadruped" in result.stdout
 
 
-@pytest.mark.parametrize("path", sorted(EXAMPLES.rglob("*.yaml")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", example_files())
 def test_examples_validate(path):
     load_experiment(path)
 
