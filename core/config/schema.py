@@ -248,6 +248,24 @@ class ExperimentBase(Section):
         return recipe_defaults(data, scale)
 
     @model_validator(mode="after")
+    def _scale_default_residual(self):
+        """Without an environment section the residual is scaled too, as a default: a
+        policy's environment then replaces it instead of being contradicted by it."""
+        if self.environment.model_fields_set:
+            return self
+        scale = self.registry.kinds["robots"][self.robot.type].cls.recipe_scale(
+            self.robot.model_dump(mode="json")
+        )
+        scaled = scaled_residual({}, scale) if scale is not None else {}
+        if scaled:
+            given = "environment" in self.model_fields_set
+            self.environment = self.environment.model_copy(update=scaled)
+            self.environment.model_fields_set.difference_update(scaled)
+            if not given:
+                self.model_fields_set.discard("environment")
+        return self
+
+    @model_validator(mode="after")
     def _unique_design_names(self):
         kinds, design = self.registry.kinds["design_parameters"], self.robot.design
         names = [e.name or kinds[e.type].cls.default_name(e.model_dump()) for e in design]
@@ -432,13 +450,18 @@ def recipe_defaults(data: dict, scale: float) -> dict:
             given["commands"] = {**commands, **(given.get("commands") or {})}
             out[section] = given
     environment = out.get("environment")
-    if environment is None or isinstance(environment, dict):
-        environment = dict(environment or {})
-        preset = ENVIRONMENT_PRESETS.get(environment.get("preset", "paper"), {})
-        if "residual_scale_m" not in environment and "residual_scale_m" in preset:
-            environment["residual_scale_m"] = round(preset["residual_scale_m"] * scale, 4)
-        out["environment"] = environment
+    if isinstance(environment, dict) and environment:  # no section: _scale_default_residual
+        out["environment"] = {**environment, **scaled_residual(environment, scale)}
     return out
+
+
+def scaled_residual(environment: dict, scale: float) -> dict:
+    """The foot residual of ``environment``'s preset for a robot ``scale`` times the
+    recipe's size, where ``environment`` leaves it unset."""
+    preset = ENVIRONMENT_PRESETS.get(environment.get("preset", "paper"), {})
+    if "residual_scale_m" in environment or "residual_scale_m" not in preset:
+        return {}
+    return {"residual_scale_m": round(preset["residual_scale_m"] * scale, 4)}
 
 
 @lru_cache(maxsize=8)

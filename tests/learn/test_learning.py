@@ -394,7 +394,8 @@ def test_shipped_policy_loads_by_name():
 def test_every_policy_an_example_names_ships_and_fits_it(path):
     """An example's policies are shipped (a training may start from an earlier stage's run
     folder, its lineage); those it scores with fit it and none of its keys contradicts them
-    (a training's start policy may be another's: fit_inputs, the anymal_b run)."""
+    (a training's start policy may be another's: fit_inputs, the anymal_b run); one that
+    names none resolves to a shipped meta-policy."""
     data = yaml.safe_load(path.read_text())
     compare = data.get("compare") or {}
     scored = [data.get("policy"), compare.get("meta"), compare.get("naive")]
@@ -407,6 +408,8 @@ def test_every_policy_an_example_names_ships_and_fits_it(path):
         assert policy.experiment.robot.type == data["robot"]["type"], name
         if name in scored:
             resolve(exp, name, str(path))  # fits, and no key contradicts it
+    if not any(scored) and "training" not in data:
+        resolve(exp, None, str(path))  # policy: left out, the shipped meta-policy that fits
     if start and not start.startswith("~"):
         assert Path(load_policy(start).path).parent == SHIPPED_DIR, start
 

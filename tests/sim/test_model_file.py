@@ -159,6 +159,12 @@ def test_a_robot_of_another_size_gets_the_recipes_speeds_at_its_froude_number():
         assert ranges.v_y_mps == pytest.approx((-0.5 * scale**0.5, 0.5 * scale**0.5), abs=1e-3)
         assert ranges.w_z_rad_s == (-1.0, 1.0)
     assert exp.environment.residual_scale_m == pytest.approx(0.05 * scale, abs=1e-4)  # paper's
+    # a default from the model, not the file's: a policy's environment replaces it
+    assert not exp.environment.model_fields_set and "environment" not in exp.model_fields_set
+    stride = experiment_model().model_validate(
+        {**exp.model_dump(mode="json", exclude_unset=True), "environment": {"preset": "stride"}}
+    )
+    assert stride.environment.residual_scale_m == pytest.approx(0.1 * scale, abs=1e-4)
     given = experiment_model().model_validate(
         {
             "robot": {"type": "mjcf", "file": EXAMPLE_FILE},
