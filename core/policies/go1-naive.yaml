@@ -15,3 +15,6 @@ figures:
   value: 0%, 21%, 7%, 62%
   command: legforge evaluate --policy go1-naive --episodes 100 --json --set thigh_length_scale=1.4
     --set shank_length_scale=0.6
+- what: flat ground, 3 x 3 grid, 2 seeds of 32 episodes, falls after adaptation per design
+  value: 0-67% (67% at (1.4, 0.6), 14% at (1.4, 1.0), 11% at (0.6, 1.4), 0-6% elsewhere)
+  command: legforge compare examples/go1/compare.yaml

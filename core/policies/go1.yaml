@@ -21,3 +21,8 @@ figures:
   value: 11%, 24%, 59%, 99% (the naive twin 0%, 21%, 7%, 62%)
   command: legforge evaluate --policy go1 --episodes 100 --json --set thigh_length_scale=1.4
     --set shank_length_scale=0.6
+- what: flat ground, 3 x 3 grid, 2 seeds of 32 episodes, mean reward per step after adaptation
+    against the naive twin's
+  value: ahead beyond the interval at 1 of 9 designs (the nominal), behind beyond it at 1 (1.0,
+    0.6), behind by the mean at 6; falls more at 7
+  command: legforge compare examples/go1/compare.yaml

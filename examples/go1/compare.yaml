@@ -2,7 +2,8 @@
 # meta-policy go1 and its naive twin go1-naive (both 25.6M samples, the same recipe; the
 # meta-policy went on from the naive run's iteration 500) over a 3 x 3 grid of the thigh
 # and calf lengths, each before and after the same 5 adaptation updates, on 2 seeds of 32
-# episodes of 20 s (95% intervals per design), flat ground. About 30 minutes on 2 cores:
+# episodes of 20 s (95% intervals per design), flat ground. 50 minutes on 2 cores beside
+# two optimisations (MODELS.md has its table):
 #   legforge compare examples/go1/compare.yaml
 robot:
   type: mjcf

@@ -2,8 +2,8 @@
 # joint torques (C_tau) on flat ground with its shipped meta-policy go1 (`policy:` left
 # out: the experiment takes the shipped meta-policy whose robot, model file and trained
 # ranges cover it). The quickstart's small protocol (8 generations of 8 designs, U = 3
-# adaptation updates of 40 steps on 64 environments, 150 scoring steps); about 15 minutes
-# on 2 cores:
+# adaptation updates of 40 steps on 64 environments, 150 scoring steps) and a verdict on
+# 8 fresh seeds; 15 minutes on 2 cores beside a comparison (MODELS.md has its output):
 #   legforge run examples/go1/optimize_C_tau.yaml
 robot:
   type: mjcf
