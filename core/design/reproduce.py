@@ -25,7 +25,7 @@ from legforge.api.errors import UserError, given
 from legforge.config.loader import load_experiment
 from legforge.config.overrides import override
 from legforge.config.schema import Experiment
-from legforge.design.verdict import interval
+from legforge.design.verdict import interval, pair_file
 from legforge.runs.folder import RunFolder
 
 MAP_OBJECTIVES = ("C_v", "C_tau", "C_p")
@@ -144,10 +144,13 @@ def run_matrix(jobs: list[Job], out: Path, grid: int = 9, progress=None) -> dict
 def collect(jobs: list[Job], out: Path, walls: dict) -> dict:
     """What is finished so far: each terrain's map optima, each run's answer."""
     maps: dict[str, list[dict]] = {}
+    folders: dict[str, list[RunFolder]] = {}
     for job in (j for j in jobs if j.kind == "map"):
-        data = RunFolder(out / "maps" / job.name).read_json("costmap.json", derived=True)
+        folder = RunFolder(out / "maps" / job.name)
+        data = folder.read_json("costmap.json", derived=True)
         if data is not None:
             maps.setdefault(job.terrain, []).append(data)
+            folders.setdefault(job.terrain, []).append(folder)
     runs = {}
     for job in (j for j in jobs if j.kind == "run"):
         folder = RunFolder(out / "runs" / job.name)
@@ -164,7 +167,7 @@ def collect(jobs: list[Job], out: Path, walls: dict) -> dict:
                 "wall_s": walls.get(job.name),
             }
     return {
-        "maps": {key: map_optima(data) for key, data in maps.items()},
+        "maps": {key: specialised(map_optima(data), folders[key]) for key, data in maps.items()},
         "adaptation": {  # does adaptation change the answer: the maps' rank correlation
             key: rank_agreement(maps[key], maps[f"{key}-unadapted"])
             for key in maps
@@ -203,6 +206,7 @@ def map_optima(maps: list[dict]) -> dict:
         m, low, high = interval(gain)
         out[name] = {
             "optimum": [float(axes[0][ix]), float(axes[1][iy])],
+            "nominal": [float(axes[0][nominal[0]]), float(axes[1][nominal[1]])],
             "cost": float(mean[iy, ix]),
             "nominal_cost": float(np.mean(at_nominal)),
             "improvement_percent": {"mean": m, "low": low, "high": high},
@@ -210,6 +214,29 @@ def map_optima(maps: list[dict]) -> dict:
             "spread_over_designs": float(np.nanmax(mean) - np.nanmin(mean)),
         }
     return out
+
+
+def specialised(optima: dict, folders: list[RunFolder]) -> dict:
+    """Each objective's optimum with its specialised-policy check against the nominal cell,
+    where one of the map's folders holds it (``legforge verify MAP --design ... --against
+    ... --objective NAME`` writes ``verify-<objective>-<optimum>-against-<nominal>.json``)."""
+    for name in MAP_OBJECTIVES:
+        if name not in optima:
+            continue
+        o = optima[name]
+        pair = pair_file(name, o["optimum"], o["nominal"])
+        found = (f.read_json(pair, derived=True) for f in folders)
+        check = next((v for v in found if v is not None), None)
+        o["verified"] = (
+            None
+            if check is None
+            else {
+                "improvement_percent": check["improvement_percent"],
+                "established": check["established"],
+                "seeds": len(check["seeds"]),
+            }
+        )
+    return optima
 
 
 def _pct(v: dict | None) -> str:
@@ -220,12 +247,20 @@ def _pct(v: dict | None) -> str:
     return f"{v['mean']:.1f}% [{v['low']:.1f}, {v['high']:.1f}]"
 
 
+def _checked(v: dict | None) -> str:
+    """A map optimum's specialised-policy check, as the table says it."""
+    if v is None:
+        return "not yet"
+    said = "established" if v["established"] else "not established"
+    return f"{_pct(v['improvement_percent'])}, {said} ({v['seeds']} fresh seeds)"
+
+
 def table(result: dict) -> str:
     """reproduce.md: the maps' optima per terrain, then one row per experiment."""
     lines = [
         "| terrain | objective | map optimum | improvement over nominal (seed interval) "
-        "| seed std at nominal | spread over designs |",
-        "| --- | --- | --- | --- | ---: | ---: |",
+        "| seed std at nominal | spread over designs | each with its own controller |",
+        "| --- | --- | --- | --- | ---: | ---: | --- |",
     ]
     for key, optima in result["maps"].items():
         for name in MAP_OBJECTIVES:
@@ -235,7 +270,8 @@ def table(result: dict) -> str:
                 lines.append(
                     f"| {key} ({optima['seeds']} seeds) | {name} | ({o['optimum'][0]:.2f}, "
                     f"{o['optimum'][1]:.2f}) | {_pct(o['improvement_percent'])} | "
-                    f"{'-' if std is None else f'{std:.3g}'} | {o['spread_over_designs']:.3g} |"
+                    f"{'-' if std is None else f'{std:.3g}'} | {o['spread_over_designs']:.3g} | "
+                    f"{_checked(o.get('verified'))} |"
                 )
     for key, rho in result.get("adaptation", {}).items():
         said = ", ".join(f"{n} {r:.2f}" for n, r in rho.items())

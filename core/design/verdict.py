@@ -27,6 +27,16 @@ def verify_seeds(seed: int, count: int) -> list[int]:
     return [seed + SEED_OFFSET + 2 * k for k in range(count)]
 
 
+def design_label(values: list[float]) -> str:
+    """A design as ``legforge verify`` names its folders and files: ``0.7-0.9``."""
+    return "-".join(f"{v:g}" for v in values)
+
+
+def pair_file(objective: str, design: list[float], against: list[float]) -> str:
+    """Where ``legforge verify RUN --design ... --against ...`` keeps a pair's result."""
+    return f"verify-{objective}-{design_label(design)}-against-{design_label(against)}.json"
+
+
 def runners_up(history: list[dict], best: list[float], low, high, count: int) -> list[list]:
     """The ``count`` cheapest scored designs, each distinct from the best and each other."""
     low, high = np.asarray(low, float), np.asarray(high, float)

@@ -24,7 +24,7 @@ from legforge.api.registry import did_you_mean
 from legforge.config.overrides import checked_design, override, with_algorithm, with_nominal
 from legforge.config.schema import Experiment, experiment_model
 from legforge.design.generation import EvaluatorSetup
-from legforge.design.verdict import verdict, verify_seeds
+from legforge.design.verdict import design_label, pair_file, verdict, verify_seeds
 from legforge.learn.checkpoints import load_checkpoint
 from legforge.learn.policy import load_policy, resolve
 from legforge.learn.training import open_run, train
@@ -65,7 +65,7 @@ def verify(
     weights = {}
     for label, values in designs.items():
         tuned = fine_tune_experiment(trained, values, iterations)
-        where = _label(values) if pair else label
+        where = design_label(values) if pair else label
         last = _fine_tune(tuned, folder.path / "verify" / where, progress, where)
         payload = load_checkpoint(last)
         weights[label] = {"actor": payload["actor"], "critic": payload["critic"]}
@@ -139,8 +139,7 @@ def _written(folder: RunFolder, result: dict, summary: dict | None) -> dict:
     """``verify.json`` for the run's own check (``summary`` given), else the pair's file."""
     if summary is None:
         result["pair"] = True
-        cells = f"{_label(result['best_design'])}-against-{_label(result['nominal_design'])}"
-        name = f"verify-{result['objective']}-{cells}.json"
+        name = pair_file(result["objective"], result["best_design"], result["nominal_design"])
     else:
         result["meta_verdict"] = summary.get("verdict", {}).get("improvement_percent")
         name = "verify.json"
@@ -153,10 +152,6 @@ def _cell(exp: Experiment, nominal: dict, values: dict, where: str) -> list[floa
     """A design given by some of its values, the others nominal, checked against bounds."""
     values = {**nominal, **checked_design(values, exp.robot.design, exp.robot.type, where)}
     return [values[n] for n in exp.design_names]
-
-
-def _label(values: list[float]) -> str:
-    return "-".join(f"{v:g}" for v in values)
 
 
 def _run(folder: RunFolder, optimised: bool = True) -> tuple[Experiment, dict]:

@@ -5,7 +5,9 @@ import json
 
 import yaml
 
-from legforge.design.reproduce import map_optima, plan
+from legforge.design.reproduce import _checked, map_optima, plan, specialised
+from legforge.design.verdict import pair_file
+from legforge.runs.folder import RunFolder
 
 from ..conftest import TRAIN, run_cli
 
@@ -71,3 +73,25 @@ def test_a_quick_matrix_searches_unadapted_and_verifies_adapted(tmp_path):
     assert job.exp.evaluation.verify_updates == TRAIN["adaptation"]["updates"]
     (job,) = plan(tmp_path, maps=False)
     assert job.name == "2d_C_v_flat" and job.exp.evaluation.verify_updates is None
+
+
+def test_a_map_optimum_carries_its_specialised_policy_check(tmp_path):
+    """The table reads the pair file `legforge verify MAP --design ... --against ...` wrote
+    for the optimum and the nominal cell, under that objective only."""
+    optima = {
+        "C_v": {"optimum": [0.7000000000000001, 0.9], "nominal": [1.0, 1.0]},
+        "C_p": {"optimum": [1.0, 0.9], "nominal": [1.0, 1.0]},
+    }
+    folder = RunFolder(tmp_path / "map-seed0")
+    check = {"improvement_percent": {"mean": 20.8, "low": 19.6, "high": 22.1}}
+    folder.write_json(
+        pair_file("C_v", [0.7, 0.9], [1.0, 1.0]),
+        {**check, "established": True, "seeds": list(range(8))},
+    )
+    folder.write_json(
+        pair_file("C_tau", [1.0, 0.9], [1.0, 1.0]), {**check, "established": True, "seeds": [0, 1]}
+    )  # another objective's: not C_p's
+    out = specialised(optima, [RunFolder(tmp_path / "map-seed1"), folder])
+    assert out["C_v"]["verified"] == {**check, "established": True, "seeds": 8}
+    assert out["C_p"]["verified"] is None
+    assert "20.8% [19.6, 22.1], established (8 fresh seeds)" in _checked(out["C_v"]["verified"])
