@@ -82,8 +82,10 @@ def costmap(
     policy: str | None = None,
     progress=None,
     source: str | Path | None = None,
+    resume: bool = False,
 ) -> dict:
-    """Every design of a grid scored for several objectives; ``costmap.json``'s contents."""
+    """Every design of a grid scored for several objectives; ``costmap.json``'s contents.
+    ``resume``: go on with the map in ``out``, scoring only the cells it has not recorded."""
     from legforge.api.registry import get_registry
     from legforge.design.costmap import costmap as run
 
@@ -91,7 +93,9 @@ def costmap(
     for name in objectives or ():
         get_registry().get("objectives", name)  # an unknown name: before any folder
     run_dir = _run_dir(exp, "costmap", out, source)
-    data = run(exp, run_dir, grid, policy=policy, objectives=objectives, progress=progress)
+    data = run(
+        exp, run_dir, grid, policy=policy, objectives=objectives, progress=progress, resume=resume
+    )
     return {**data, "run_dir": str(run_dir)}
 
 

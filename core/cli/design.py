@@ -144,6 +144,7 @@ def costmap(
         "C_v,C_tau,C_p,mcot,torque,power", help="Objectives to map, comma-separated."
     ),
     out: Path = typer.Option(None, help="Run folder (default: under output.dir)."),
+    resume: Path = typer.Option(None, help="Continue the cost map in this folder."),
 ):
     """Score every design of a grid for several objectives in one batch evaluation."""
     from legforge import workflows
@@ -160,10 +161,11 @@ def costmap(
             exp,
             size,
             objectives=names,
-            out=out,
+            out=resume or out,
             policy=policy,
             progress=lambda d, t: console.print(f"{d}/{t} designs scored"),
             source=file,
+            resume=resume is not None,
         )
         result = workflows.report(data["run_dir"])
     except UserError as exc:

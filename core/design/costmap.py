@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from legforge.api.errors import UserError
+from legforge.api.errors import UserError, given
 from legforge.api.registry import get_registry
 from legforge.config.schema import Experiment
 from legforge.design.optimization import (
@@ -32,13 +32,16 @@ def costmap(
     policy: str | None = None,
     objectives: list[str] | None = None,
     progress=None,
+    resume: bool = False,
 ) -> dict:
-    """Score every design of a grid for several objectives at once (one set of rollouts)."""
+    """Score every design of a grid for several objectives at once (one set of rollouts);
+    each cell is recorded as it arrives (``cells.jsonl``), and ``resume`` scores only the
+    cells a killed map had not recorded."""
     registry = get_registry()
     names = objectives or ["C_v", "C_tau", "C_p", "mcot", "torque", "power"]
     for n in names:
         registry.get("objectives", n)  # an unknown name fails here, before any work
-    given = run_config(exp, given=True) | ({"policy": policy} if policy else {})
+    as_given = run_config(exp, given=True) | ({"policy": policy} if policy else {})
     setup, _, exp = _setup(exp, policy, objectives=[{"type": n} for n in names])
     dims = design_dims(exp, registry)
     if len(dims) != 2:
@@ -51,30 +54,58 @@ def costmap(
     constraints = design_constraints(exp, registry)
     margins = [constraints.margins(d) for d in designs]
     feasible = [constraints.met(ms) for ms in margins]
-    scored = [d for d, ok in zip(designs, feasible, strict=True) if ok]  # the rest: masked
-    done = []
-
-    def arrived(i, result):
-        done.append(i)
-        if progress:
-            progress(len(done), len(scored))
-
-    executor = _start(exp, setup)
-    try:
-        simulated = iter(run_tasks(executor, scored, exp.seed, arrived) if scored else [])
-    finally:
-        executor.close()
-    results = [
-        next(simulated) if ok else infeasible_record(exp, d, ms, constraints)
-        for d, ms, ok in zip(designs, margins, feasible, strict=True)
-    ]
     folder = RunFolder(run_dir)
-    folder.path.mkdir(parents=True, exist_ok=True)
-    folder.write_config(run_config(exp), given)
-    folder.record_start(run_config(exp))
+    recorded = _opened(folder, exp, as_given, resume, designs, names)
+    scored = [i for i, ok in enumerate(feasible) if ok]  # the rest: masked
+    todo = [i for i in scored if i not in recorded]
+
+    def arrived(k, result):
+        recorded[todo[k]] = result
+        folder.append_line(folder.cells, {"cell": todo[k], **result})
+        if progress:
+            progress(sum(i in recorded for i in scored), len(scored))
+
+    if todo:
+        executor = _start(exp, setup)
+        try:
+            run_tasks(executor, [designs[i] for i in todo], exp.seed, arrived)
+        finally:
+            executor.close()
+    results = [
+        recorded[i] if ok else infeasible_record(exp, d, ms, constraints)
+        for i, (d, ms, ok) in enumerate(zip(designs, margins, feasible, strict=True))
+    ]
     data = _map(dims, axes, names, results, margins, constraints)
     folder.write_json("costmap.json", data)
     return data
+
+
+def _opened(folder: RunFolder, exp: Experiment, as_given: dict, resume: bool, designs, names):
+    """A new map's folder made, or a killed one's recorded cells ``{index: result}``
+    (checked against the experiment, the grid and the objectives asked now)."""
+    config = run_config(exp)
+    if not resume:
+        folder.create(config, as_given)
+        return {}
+    if not folder.has_run():
+        raise UserError(
+            f"{given('resume', folder.path)}: no cost map was started there (no "
+            "config.yaml); start it without --resume."
+        )
+    folder.check_config(config)
+    folder.record_resume(config)
+    recorded = {}
+    for line in folder.read_lines(folder.cells):
+        i = line.pop("cell")
+        same = i < len(designs) and np.allclose(line["design"], designs[i])
+        if not same or any(n not in line["costs"] for n in names):
+            raise UserError(
+                f"{folder.cells}: cell {i} was scored on another grid or for other objectives "
+                f"(at {line['design']}, costs {', '.join(line['costs'])}). Resume with the "
+                "--grid and --objectives the map was started with, or start a new map."
+            )
+        recorded[i] = line
+    return recorded
 
 
 def _map(dims, axes, names: list[str], results: list[dict], margins: list, constraints) -> dict:

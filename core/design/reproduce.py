@@ -9,8 +9,9 @@ Two kinds of job, each with its own folder under ``out``:
 - ``runs/<file stem>``: every file's optimisation, at its own budget or at ``budget``
   (generations x population), with its verdict; on 2-D, its path drawn on the terrain's map.
 A job whose result file exists is skipped; an optimisation killed part-way resumes from its
-evaluations. So a rerun of the same command continues the matrix where it stopped.
-``reproduce.json`` and ``reproduce.md`` (the table) are written after every job.
+evaluations, a map from its scored cells. So a rerun of the same command continues the
+matrix where it stopped; each job's wall time (``wall.json`` in its folder) adds up its
+pieces. ``reproduce.json`` and ``reproduce.md`` (the table) are written after every job.
 """
 
 from __future__ import annotations
@@ -125,20 +126,40 @@ def run_matrix(jobs: list[Job], out: Path, grid: int = 9, progress=None) -> dict
             progress(i, len(jobs), job, done)
         if done:
             continue
-        start = time.perf_counter()
+        clock = JobClock(folder, walls.get(job.name, 0.0))
+        resume = (folder / "config.yaml").exists()  # killed part-way: it goes on
         if job.kind == "map":
-            costmap(job.exp, folder, (grid, grid), objectives=list(MAP_OBJECTIVES))
+            names = list(MAP_OBJECTIVES)
+            costmap(
+                job.exp, folder, (grid, grid), objectives=names, resume=resume, progress=clock.tick
+            )
         else:
-            resume = (folder / "config.yaml").exists()
-            optimize(job.exp, folder, resume=resume)
+            optimize(job.exp, folder, resume=resume, progress=clock.tick)
             maps = sorted((out / "maps").glob(f"{job.terrain}-seed*/costmap.json"))
             report(folder, maps[0].parent if maps else None)  # its path on the map
-        walls[job.name] = walls.get(job.name, 0.0) + time.perf_counter() - start
+        walls[job.name] = clock.tick()
         state.write_json("reproduce.json", collect(jobs, out, walls))
     result = collect(jobs, out, walls)
     state.write_json("reproduce.json", result)
     state.write_text("reproduce.md", table(result))
     return result
+
+
+class JobClock:
+    """A job's wall time, kept in its folder (``wall.json``) at every candidate or cell it
+    records, so that a job run in pieces, each killed, adds up its pieces' time."""
+
+    def __init__(self, folder: Path, before: float = 0.0):
+        self.folder = RunFolder(folder)
+        saved = self.folder.read_json("wall.json", derived=True) or {}
+        self.base = saved.get("wall_s", before)  # before: what reproduce.json kept
+        self.start = time.perf_counter()
+
+    def tick(self, *_) -> float:
+        wall = self.base + time.perf_counter() - self.start
+        if self.folder.path.is_dir():
+            self.folder.write_json("wall.json", {"wall_s": wall})
+        return wall
 
 
 def collect(jobs: list[Job], out: Path, walls: dict) -> dict:

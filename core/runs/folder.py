@@ -54,6 +54,11 @@ class RunFolder:
         return self.path / "evaluations.jsonl"
 
     @property
+    def cells(self) -> Path:
+        """A cost map's scored cells, one line each as they arrive."""
+        return self.path / "cells.jsonl"
+
+    @property
     def checkpoints(self) -> Path:
         return self.path / "checkpoints"
 
@@ -65,10 +70,10 @@ class RunFolder:
         return (self.path / "config.yaml").exists()
 
     def check_new(self) -> None:
-        """Refuse a folder that holds a run already (its evaluations or a checkpoint)."""
-        if (self.evaluations.exists() and self.evaluations.stat().st_size > 0) or (
-            self.last_checkpoint.exists()
-        ):
+        """Refuse a folder that holds a run already (its evaluations, a cost map's cells or a
+        checkpoint)."""
+        lines = [p for p in (self.evaluations, self.cells) if p.exists() and p.stat().st_size > 0]
+        if lines or self.last_checkpoint.exists():
             raise UserError(
                 f"{self.path} already holds a run; use {given('resume', self.path)} or another "
                 f"{option('out')}."
@@ -201,22 +206,29 @@ class RunFolder:
             ) from None
 
     def append_evaluation(self, record: dict) -> None:
+        self.append_line(self.evaluations, record)
+
+    def read_evaluations(self) -> list[dict]:
+        return self.read_lines(self.evaluations)
+
+    def append_line(self, path: Path, record: dict) -> None:
+        """Append ``record`` to the lines file ``path`` (evaluations, cells) and sync it."""
         try:
-            with self.evaluations.open("a") as f:
+            with path.open("a") as f:
                 f.write(json.dumps(record) + "\n")
                 f.flush()
                 os.fsync(f.fileno())
         except OSError as exc:
             raise UserError(
-                f"cannot append to {self.evaluations}: {exc.strerror}. The evaluations already "
-                "written are intact (a cut last line is dropped on resume); free space or fix "
-                "permissions."
+                f"cannot append to {path}: {exc.strerror}. The lines already written are "
+                "intact (a cut last line is dropped on resume); free space or fix permissions."
             ) from None
 
-    def read_evaluations(self) -> list[dict]:
-        if not self.evaluations.exists():
+    def read_lines(self, path: Path) -> list[dict]:
+        """The records of the lines file ``path``; a last line cut by a kill is dropped."""
+        if not path.exists():
             return []
-        records, lines = [], self.evaluations.read_text().split("\n")
+        records, lines = [], path.read_text().split("\n")
         for number, line in enumerate(lines, 1):
             if not line.strip():
                 continue
@@ -224,12 +236,10 @@ class RunFolder:
                 records.append(json.loads(line))
             except json.JSONDecodeError:
                 if number >= len(lines) - 1:  # the last line, cut by a kill: drop it
-                    self.write_text(
-                        self.evaluations.name, "".join(json.dumps(r) + "\n" for r in records)
-                    )
+                    self.write_text(path.name, "".join(json.dumps(r) + "\n" for r in records))
                     break
                 raise UserError(
-                    f"{self.evaluations}, line {number}: not valid JSON, and not the last line "
+                    f"{path}, line {number}: not valid JSON, and not the last line "
                     f"(which a kill could cut). Repair or remove that line, then resume."
                 ) from None
         return records

@@ -209,6 +209,26 @@ def test_costmap_scores_a_grid_for_several_objectives(experiment, tmp_path):
     assert r.returncode == 0, r.stderr
 
 
+def test_a_killed_costmap_resumes_scoring_only_the_cells_it_lacks(experiment, tmp_path):
+    path, out = experiment(), tmp_path / "map"
+    args = ("costmap", path, "--grid", "3x2", "--objectives", "C_v,torque")
+    assert run_cli(*args, "--out", out).returncode == 0
+    whole = json.loads((out / "costmap.json").read_text())
+    cells = (out / "cells.jsonl").read_text().splitlines()
+    assert len(cells) == 6
+    # as if killed after two cells, the third cut mid-write
+    (out / "cells.jsonl").write_text("\n".join(cells[:2]) + "\n" + cells[2][:40])
+    (out / "costmap.json").unlink()
+    r = run_cli(*args, "--out", out)
+    assert r.returncode == 2 and "--resume" in r.stderr  # a folder with cells is not overwritten
+    r = run_cli(*args, "--resume", out)
+    assert r.returncode == 0, r.stderr
+    assert "3/6 designs scored" in r.stdout and "1/6" not in r.stdout
+    assert json.loads((out / "costmap.json").read_text()) == whole  # as if never killed
+    r = run_cli("costmap", path, "--grid", "2x2", "--objectives", "C_v,torque", "--resume", out)
+    assert r.returncode == 2 and "cells.jsonl" in r.stderr and "another grid" in r.stderr
+
+
 def test_bench_optimize_and_train_commands(experiment):
     path = experiment()
     r = run_cli("bench", "optimize", path, "--population", "2", "--generations", "3", "--json")

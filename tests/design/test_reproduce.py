@@ -35,11 +35,17 @@ def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy,
     assert (out / "runs" / "2d_C_v_flat" / "designs_on_costmap.png").exists()
     md = (out / "reproduce.md").read_text()
     assert "| custom_quadruped-flat (2 seeds) | C_v |" in md and "| 2d_C_tau_flat |" in md
-    (out / "runs" / "2d_C_tau_flat" / "summary.json").unlink()  # as if killed at its end
+    run = out / "runs" / "2d_C_tau_flat"
+    first = json.loads((run / "wall.json").read_text())["wall_s"]
+    assert result["runs"]["2d_C_tau_flat"]["wall_s"] == first > 0
+    (run / "summary.json").unlink()  # as if killed at its end, before reproduce.json knew
+    (out / "reproduce.json").write_text(json.dumps({**result, "wall_s": {}}))
     r = run_cli(*args)
     assert r.returncode == 0, r.stderr
     assert r.stdout.count(": done") == 3 and "run 2d_C_tau_flat: running" in r.stdout
-    assert (out / "runs" / "2d_C_tau_flat" / "summary.json").exists()
+    assert (run / "summary.json").exists()
+    walls = json.loads((out / "reproduce.json").read_text())["wall_s"]
+    assert walls["2d_C_tau_flat"] > first  # both pieces' time
     r = run_cli(*args, "--unadapted", "--no-runs")  # the maps again without adaptation
     assert r.returncode == 0, r.stderr
     rho = json.loads((out / "reproduce.json").read_text())["adaptation"]["custom_quadruped-flat"]
