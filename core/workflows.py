@@ -454,8 +454,8 @@ def reproduce(
     """``legforge reproduce``: every file of ``directory`` run to the end (a cost map per
     terrain and seed, every optimisation), skipping what is finished; ``reproduce.json``'s
     contents and ``table`` (reproduce.md). ``dry_run``: only ``jobs``, each with whether
-    it is done."""
-    from legforge.design.reproduce import plan, run_matrix, table
+    it is done, what it has recorded and its wall time so far."""
+    from legforge.design.reproduce import listing, plan, run_matrix, table
 
     jobs = plan(
         Path(directory), budget=budget, seeds=seeds, only=only, maps=maps, runs=runs,
@@ -463,12 +463,7 @@ def reproduce(
     )  # fmt: skip
     root = Path(out).expanduser()
     if dry_run:
-        listed = []
-        for job in jobs:
-            folder = root / ("maps" if job.kind == "map" else "runs") / job.name
-            mark = "costmap.json" if job.kind == "map" else "summary.json"
-            listed.append({"kind": job.kind, "name": job.name, "done": (folder / mark).exists()})
-        return {"jobs": listed}
+        return {"jobs": listing(jobs, root, grid)}
     result = run_matrix(jobs, root, grid=grid, progress=progress)
     return {**result, "table": table(result), "out": str(root)}
 

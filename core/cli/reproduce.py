@@ -61,8 +61,21 @@ def reproduce(
         fail(exc)
     if dry_run:
         for job in result["jobs"]:
-            said = "done" if job["done"] else "to run"
-            console.print(f"{job['kind']} {job['name']}: {said}", highlight=False)
+            console.print(f"{job['kind']} {job['name']}: {_state(job)}", highlight=False)
         return
     console.print(result["table"], highlight=False)
     console.print(f"table and results in {out.expanduser()} (reproduce.md, reproduce.json)")
+
+
+def _state(job: dict) -> str:
+    """done (its time), part-way (how far, its time) or to run."""
+    w = job["wall_s"]
+    wall = None if not w else f"{w / 60:.0f} min" if w >= 60 else f"{w:.0f} s"
+    if job["done"]:
+        return f"done ({wall})" if wall else "done"
+    if job["recorded"]:
+        what = "cells" if job["kind"] == "map" else "evaluations"
+        return (
+            f"part-way ({job['recorded']} of {job['planned']} {what}{', ' + wall if wall else ''})"
+        )
+    return "to run"

@@ -162,6 +162,28 @@ class JobClock:
         return wall
 
 
+def listing(jobs: list[Job], out: Path, grid: int = 9) -> list[dict]:
+    """Each job, whether it is done, how much of it is recorded (evaluations or cells, of
+    how many) and its wall time so far."""
+    listed = []
+    for job in jobs:
+        folder = RunFolder(out / ("maps" if job.kind == "map" else "runs") / job.name)
+        if job.kind == "map":
+            done, lines, planned = "costmap.json", folder.cells, grid * grid
+        else:
+            done, lines = "summary.json", folder.evaluations
+            planned = job.exp.optimizer.generations * job.exp.optimizer.population
+        listed.append({
+            "kind": job.kind,
+            "name": job.name,
+            "done": (folder.path / done).exists(),
+            "recorded": len(folder.read_lines(lines)),
+            "planned": planned,
+            "wall_s": (folder.read_json("wall.json", derived=True) or {}).get("wall_s"),
+        })  # fmt: skip
+    return listed
+
+
 def collect(jobs: list[Job], out: Path, walls: dict) -> dict:
     """What is finished so far: each terrain's map optima, each run's answer."""
     maps: dict[str, list[dict]] = {}

@@ -40,6 +40,10 @@ def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy,
     assert result["runs"]["2d_C_tau_flat"]["wall_s"] == first > 0
     (run / "summary.json").unlink()  # as if killed at its end, before reproduce.json knew
     (out / "reproduce.json").write_text(json.dumps({**result, "wall_s": {}}))
+    r = run_cli(*args, "--list")
+    assert r.returncode == 0, r.stderr
+    assert "map custom_quadruped-flat-seed2: done (" in r.stdout
+    assert "run 2d_C_tau_flat: part-way (3 of 3 evaluations, " in r.stdout
     r = run_cli(*args)
     assert r.returncode == 0, r.stderr
     assert r.stdout.count(": done") == 3 and "run 2d_C_tau_flat: running" in r.stdout
