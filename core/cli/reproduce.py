@@ -75,7 +75,6 @@ def _state(job: dict) -> str:
         return f"done ({wall})" if wall else "done"
     if job["recorded"]:
         what = "cells" if job["kind"] == "map" else "evaluations"
-        return (
-            f"part-way ({job['recorded']} of {job['planned']} {what}{', ' + wall if wall else ''})"
-        )
+        so_far = f", {wall}" if wall else ""
+        return f"part-way ({job['recorded']} of {job['planned']} {what}{so_far})"
     return "to run"

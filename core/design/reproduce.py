@@ -177,7 +177,8 @@ def listing(jobs: list[Job], out: Path, grid: int = 9) -> list[dict]:
             "kind": job.kind,
             "name": job.name,
             "done": (folder.path / done).exists(),
-            "recorded": len(folder.read_lines(lines)),
+            # whole lines only, the file untouched: the job may be running
+            "recorded": lines.read_text().count("\n") if lines.exists() else 0,
             "planned": planned,
             "wall_s": (folder.read_json("wall.json", derived=True) or {}).get("wall_s"),
         })  # fmt: skip
