@@ -62,7 +62,7 @@ def average_checkpoints(names_or_paths: list[str | Path]) -> dict:
     "Averaging weights leads to wider optima") earned more than any one of them in every
     case measured, and fell less where they already walked the terrain: MODELS.md,
     ``custom_quadruped-2d-naive-relief``. The result is a policy, not a run to
-    resume: no optimiser, environment or observation state."""
+    resume: no optimiser, environment, observation or algorithm state."""
     if len(names_or_paths) < 2:
         raise UserError(
             f"average: {len(names_or_paths)} checkpoint(s) given; give two or more of one "
@@ -72,7 +72,8 @@ def average_checkpoints(names_or_paths: list[str | Path]) -> dict:
     last = payloads[-1]
     for other in payloads[:-1]:
         _check_same_networks(other, last)
-    averaged = {k: v for k, v in last.items() if k not in ("env", "obs", "path")}
+    run_state = ("env", "obs", "path", "algorithm_state")  # e.g. continued tasks' episodes
+    averaged = {k: v for k, v in last.items() if k not in run_state}
     for part in ("actor", "critic"):
         averaged[part] = {
             key: torch.stack([p[part][key] for p in payloads]).mean(0)

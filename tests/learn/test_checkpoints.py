@@ -25,6 +25,7 @@ def test_average_is_the_mean_of_the_networks_and_refuses_other_trainings(tiny, t
             else:  # the normaliser's count: the last checkpoint's
                 assert torch.equal(value, two[part][key]), key
     assert avg["optimizer"] is None and "env" not in avg and "obs" not in avg
+    assert "algorithm_state" in two and "algorithm_state" not in avg
     assert [c["iteration"] for c in avg["averaged_from"]] == [1, 2]
     assert avg["experiment"] == two["experiment"] and avg["samples"] == two["samples"]
     # a policy like any other: it evaluates, and the Python API writes the same file
