@@ -39,6 +39,15 @@ class Job:
     exp: Experiment
     terrain: str  # the terrain's key, e.g. steps-hard
 
+    def folder(self, out: Path) -> Path:
+        return out / ("maps" if self.kind == "map" else "runs") / self.name
+
+    def done(self, out: Path) -> bool:
+        """Its result file is there: ``costmap.json`` for a map, ``summary.json`` for a run."""
+        return (
+            self.folder(out) / ("costmap.json" if self.kind == "map" else "summary.json")
+        ).exists()
+
 
 def terrain_key(exp: Experiment) -> str:
     preset = getattr(exp.terrain, "preset", None)
@@ -120,8 +129,7 @@ def run_matrix(jobs: list[Job], out: Path, grid: int = 9, progress=None) -> dict
     state = RunFolder(out)
     walls = (state.read_json("reproduce.json", derived=True) or {}).get("wall_s", {})
     for i, job in enumerate(jobs):
-        folder = out / ("maps" if job.kind == "map" else "runs") / job.name
-        done = (folder / ("costmap.json" if job.kind == "map" else "summary.json")).exists()
+        folder, done = job.folder(out), job.done(out)
         if progress:
             progress(i, len(jobs), job, done)
         if done:
@@ -167,16 +175,16 @@ def listing(jobs: list[Job], out: Path, grid: int = 9) -> list[dict]:
     how many) and its wall time so far."""
     listed = []
     for job in jobs:
-        folder = RunFolder(out / ("maps" if job.kind == "map" else "runs") / job.name)
+        folder = RunFolder(job.folder(out))
         if job.kind == "map":
-            done, lines, planned = "costmap.json", folder.cells, grid * grid
+            lines, planned = folder.cells, grid * grid
         else:
-            done, lines = "summary.json", folder.evaluations
+            lines = folder.evaluations
             planned = job.exp.optimizer.generations * job.exp.optimizer.population
         listed.append({
             "kind": job.kind,
             "name": job.name,
-            "done": (folder.path / done).exists(),
+            "done": job.done(out),
             # whole lines only, the file untouched: the job may be running
             "recorded": lines.read_text().count("\n") if lines.exists() else 0,
             "planned": planned,
@@ -190,14 +198,14 @@ def collect(jobs: list[Job], out: Path, walls: dict) -> dict:
     maps: dict[str, list[dict]] = {}
     folders: dict[str, list[RunFolder]] = {}
     for job in (j for j in jobs if j.kind == "map"):
-        folder = RunFolder(out / "maps" / job.name)
+        folder = RunFolder(job.folder(out))
         data = folder.read_json("costmap.json", derived=True)
         if data is not None:
             maps.setdefault(job.terrain, []).append(data)
             folders.setdefault(job.terrain, []).append(folder)
     runs = {}
     for job in (j for j in jobs if j.kind == "run"):
-        folder = RunFolder(out / "runs" / job.name)
+        folder = RunFolder(job.folder(out))
         summary = folder.read_json("summary.json", derived=True)
         if summary is not None:
             verify = folder.read_json("verify.json", derived=True)
