@@ -1,8 +1,8 @@
 # Stage 2 of the 2-D meta-policy that walks rough ground: stage 1
 # (examples/train_reptile_2d_relief.yaml) meta-fine-tuned 34 more outer updates (12.75M
-# samples) with half its tasks on steps, as its naive twin's second stage was. The 2-D
-# relief candidate (lab/custom_quadruped-2d-relief/mean-both-stages.pt, not shipped) is the
-# mean of both stages' late checkpoints (MODELS.md):
+# samples) with half its tasks on steps, as its naive twin's second stage was. The shipped
+# custom_quadruped-2d-relief is the mean of both stages' late checkpoints (its card:
+# legforge policies custom_quadruped-2d-relief):
 #   legforge train examples/train_reptile_2d_relief_steps.yaml \
 #     --out ~/legforge-runs/meta-relief-steps/run
 robot:

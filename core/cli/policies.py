@@ -70,7 +70,9 @@ def _show(c: dict) -> None:
     say(f"robot {c['robot']} ({', '.join(f'{k} {v}' for k, v in c['robot_options'].items())})")
     for d in c["design_space"]:
         say(f"  {d['name']} in [{d['low']:g}, {d['high']:g}], nominal {d['nominal']:g}")
-    say(f"terrains {', '.join(c['terrains'])}; algorithm {c['algorithm']}; network {c['network']}")
+    auto = f" (policy: auto on {', '.join(c['auto_terrains'])})" if c["role"] == "meta" else ""
+    say(f"terrains {', '.join(c['terrains'])}{auto}; algorithm {c['algorithm']}")
+    say(f"network {c['network']}")
     env = ", ".join(f"{k} {v}" for k, v in c["environment"].items())
     say(f"environment: {env}")
     say(f"lineage ({c['samples'] / 1e6:.2f}M samples in all):")

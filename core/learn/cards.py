@@ -30,6 +30,12 @@ class Card(BaseModel):
     )
     summary: str = Field(description="What the policy is for, in a sentence.")
     twin: str | None = Field(None, description="A meta-policy's naive twin at equal samples.")
+    auto_terrains: list[str] | None = Field(
+        None,
+        description="The terrains on which ``policy: auto`` takes this meta-policy (by default "
+        "every terrain it was trained on). Where two meta-policies share a design space, each "
+        "names its own, so that one is taken on each terrain.",
+    )
     lineage: list[Stage] = Field(description="The stages that made it, first to last.")
     figures: list[Figure] = Field(default_factory=list, description="Measured figures.")
 
@@ -91,6 +97,7 @@ def describe(name: str) -> dict:
                 t["type"] + (f":{t['preset']}" if t.get("preset") else "") for t in terrains
             )
         ),
+        "auto_terrains": card.auto_terrains or list(dict.fromkeys(t["type"] for t in terrains)),
         "algorithm": payload["algorithm"],
         "environment": exp.get("environment", {}),
         "network": list(training.get("hidden_dims", [])),
@@ -118,8 +125,14 @@ def fit_problems(card: dict, exp) -> list[str]:
                 f"its range [{low:g}, {high:g}]"
             )
     walked = {t.split(":")[0] for t in card["terrains"]}
+    taken = card.get("auto_terrains", walked)
     if exp.terrain.type not in walked:
         problems.append(f"it was trained on {', '.join(sorted(walked))}, not {exp.terrain.type}")
+    elif exp.terrain.type not in taken:
+        problems.append(
+            f"policy: auto takes it on {', '.join(taken)} only, as its card says (name it to use "
+            f"it on {exp.terrain.type})"
+        )
     return problems
 
 
@@ -152,10 +165,13 @@ def markdown_table() -> str:
         c = describe(name)
         space = ", ".join(f"{d['name']} [{d['low']:g}, {d['high']:g}]" for d in c["design_space"])
         twin = f" Naive twin: `{c['twin']}`." if c.get("twin") else ""
+        terrains = ", ".join(c["terrains"])
+        if c["role"] == "meta" and load_card(name).auto_terrains:
+            terrains += f" (auto: {', '.join(c['auto_terrains'])})"
         figure = next(iter(c.get("figures", [])), None)
         said = f"{figure['what']}: {figure['value']} (`{figure['command']}`)" if figure else ""
         rows.append(
-            f"| `{name}` | {c['role']} | {c['robot_label']}: {space} | {', '.join(c['terrains'])} "
+            f"| `{name}` | {c['role']} | {c['robot_label']}: {space} | {terrains} "
             f"| {c['samples'] / 1e6:.1f}M | {c['summary']}{twin} | {said} |"
         )
     return "\n".join(rows) + "\n"

@@ -1,8 +1,7 @@
 role: naive
 summary: 'custom_quadruped-2d-naive fine-tuned in two stages under the relief lift (feet that
   follow the ground, a swing that lifts with the relief), the mean of both stages'' late checkpoints:
-  the naive twin of the 2-D meta-policy under the relief lift (not shipped: MODELS.md), and
-  the policy of the 2-D hills and steps files until a meta-policy walks there as well.'
+  the naive twin of custom_quadruped-2d-relief at equal samples.'
 lineage:
 - file: examples/train_naive_2d.yaml
   command: legforge train examples/train_naive_2d.yaml --out ~/legforge-runs/naive-2d

@@ -1,7 +1,9 @@
 role: meta
-summary: The Reptile meta-policy over the 2-D length space (thigh and shank scale) on flat ground,
-  hills and steps, adapted per candidate design by the scoring's PPO updates.
+summary: 'The Reptile meta-policy over the 2-D length space (thigh and shank scale) on flat ground,
+  hills and steps, adapted per candidate design by the scoring''s PPO updates. policy: auto takes it
+  on flat ground; on hills and steps custom_quadruped-2d-relief, which falls far less there.'
 twin: custom_quadruped-2d-naive
+auto_terrains: [flat]
 lineage:
 - file: examples/train_naive_2d.yaml
   command: legforge train examples/train_naive_2d.yaml --out ~/legforge-runs/naive-2d

@@ -15,8 +15,8 @@ optimizer: {type: cmaes, generations: 30, population: 35, sigma: 0.3}
 adaptation: {updates: 5, steps_per_env: 50, num_envs: 300}
 evaluation:
   steps: 250
-# the naive policy fine-tuned under the relief lift, its checkpoints averaged: on mid steps
-# it earns more than custom_quadruped-2d-naive and the meta-policy at all 9 designs of a
-# 3 x 3 grid and falls less at all 9 (MODELS.md, "custom_quadruped-2d-naive-relief")
-policy: custom_quadruped-2d-naive-relief
+# the 2-D meta-policy for rough ground (custom_quadruped-2d under the relief lift, what
+# policy: auto takes on hills and steps): on mid steps it falls far less than
+# custom_quadruped-2d (MODELS.md, "Where the meta-policies stand")
+policy: custom_quadruped-2d-relief
 seed: 0
