@@ -13,6 +13,7 @@ import numpy as np
 from legforge.api.errors import UserError, given
 from legforge.api.registry import get_registry
 from legforge.config.schema import Experiment
+from legforge.design.generation import designs_per_batch
 from legforge.design.optimization import (
     _setup,
     _start,
@@ -68,7 +69,8 @@ def costmap(
     if todo:
         executor = _start(exp, setup)
         try:
-            run_tasks(executor, [designs[i] for i in todo], exp.seed, arrived)
+            batch = designs_per_batch(exp)
+            run_tasks(executor, [designs[i] for i in todo], exp.seed, arrived, batch)
         finally:
             executor.close()
     results = [

@@ -28,6 +28,16 @@ from legforge.sim.env import BatchEnv
 WORST_COST = 1e12  # handed to the optimiser when a candidate cannot be scored (see reason)
 
 
+MAX_BATCH_SIMS = 12_000
+"""The most simulations one batch steps together (memory: about 12,000 of the quadruped
+fit in 24 GiB with their learners)."""
+
+
+def designs_per_batch(exp: Experiment) -> int:
+    """How many candidates share one simulation batch at ``exp``'s adaptation size."""
+    return max(1, MAX_BATCH_SIMS // exp.adaptation.num_envs)
+
+
 class GenerationEvaluator:
     """``objectives``: name -> objective; the first is the cost handed to the optimiser."""
 
@@ -38,7 +48,7 @@ class GenerationEvaluator:
         exp: Experiment,
         weights: dict,
         device: str | None = None,
-        max_batch_sims: int = 12_000,
+        max_batch_sims: int | None = None,
         nthread: int = 0,
         algorithm=None,
     ):
@@ -47,7 +57,7 @@ class GenerationEvaluator:
         self.factory, self.objectives, self.exp, self.weights = factory, objectives, exp, weights
         self.algorithm = algorithm
         self.device = device or resolve_device(exp.training.device)
-        self.max_batch_sims = max_batch_sims
+        self.max_batch_sims = max_batch_sims or MAX_BATCH_SIMS
         self.nthread = nthread
 
     def evaluate(self, designs: list[np.ndarray], seed: int, progress=None) -> list[dict]:

@@ -18,7 +18,7 @@ import numpy as np
 from legforge.api.errors import UserError, given
 from legforge.api.registry import get_registry
 from legforge.config.schema import Experiment
-from legforge.design.generation import EvaluatorSetup, split
+from legforge.design.generation import EvaluatorSetup, designs_per_batch, split
 from legforge.design.pareto import cost_vector, hypervolume, non_dominated
 from legforge.design.verdict import runners_up, verdict, verify_seeds
 from legforge.learn.policy import resolve
@@ -83,10 +83,15 @@ def _evaluator(exp: Experiment, policy_name: str | None):
     return setup().evaluator, policy
 
 
-def run_tasks(executor, designs: list, seed: int, record=None) -> list[dict]:
-    """Score ``designs`` on the executor's workers, one task per worker; ``record(i, result)``
-    is called as each candidate's result arrives."""
-    parts = split(designs, executor.workers)
+def run_tasks(executor, designs: list, seed: int, record=None, per_task=None) -> list[dict]:
+    """Score ``designs`` on the executor's workers, one task per worker, or more where a
+    task would hold over ``per_task`` designs (one simulation batch: ``designs_per_batch``),
+    so that results arrive, and are recorded, a batch at a time; the task count is a
+    multiple of the workers, so that they stay equally busy. ``record(i, result)`` is
+    called as each candidate's result arrives. Which designs share a task does not change
+    their results."""
+    rounds = -(-len(designs) // (per_task * executor.workers)) if per_task else 1
+    parts = split(designs, rounds * executor.workers)
 
     def arrived(t, results):
         for i, result in zip(parts[t], results, strict=True):
@@ -193,7 +198,9 @@ def _loop(
                     elapsed = time.perf_counter() - start
                     progress(Progress(g, generations, history, elapsed, done, len(todo), first_new))
 
-            run_tasks(executor, [designs[i] for i in todo], exp.seed, record)
+            run_tasks(
+                executor, [designs[i] for i in todo], exp.seed, record, designs_per_batch(exp)
+            )
         generation = [recorded[(g, i)] for i in range(len(designs))]
         _tell(optimizer, designs, generation, exp.objective_names)
         history.extend(generation)

@@ -229,6 +229,34 @@ def test_a_killed_costmap_resumes_scoring_only_the_cells_it_lacks(experiment, tm
     assert r.returncode == 2 and "cells.jsonl" in r.stderr and "another grid" in r.stderr
 
 
+def test_a_map_records_its_cells_a_batch_at_a_time(experiment, tmp_path, monkeypatch):
+    """A map larger than one simulation batch is scored in tasks of a batch each, so a
+    map killed in its second batch keeps the first batch's cells (it once kept none)."""
+    from legforge.design import generation
+    from legforge.design.costmap import costmap
+
+    exp = load_experiment(experiment())
+    monkeypatch.setattr(generation, "MAX_BATCH_SIMS", 2 * exp.adaptation.num_envs)
+    batch, batches = generation.GenerationEvaluator._evaluate_batch, []
+
+    def killed_in_the_second(self, designs, seed):
+        batches.append(len(designs))
+        if len(batches) == 2:
+            raise KeyboardInterrupt  # as if the machine stopped here
+        return batch(self, designs, seed)
+
+    monkeypatch.setattr(generation.GenerationEvaluator, "_evaluate_batch", killed_in_the_second)
+    out = tmp_path / "map"
+    with pytest.raises(KeyboardInterrupt):
+        costmap(exp, out, (3, 2), objectives=["C_v"])
+    lines = (out / "cells.jsonl").read_text().splitlines()
+    assert batches == [2, 2] and [json.loads(line)["cell"] for line in lines] == [0, 1]
+    monkeypatch.setattr(generation.GenerationEvaluator, "_evaluate_batch", batch)
+    data = costmap(exp, out, (3, 2), objectives=["C_v"], resume=True)
+    assert len((out / "cells.jsonl").read_text().splitlines()) == 6
+    assert np.isfinite(np.asarray(data["costs"]["C_v"], float)).all()
+
+
 def test_bench_optimize_and_train_commands(experiment):
     path = experiment()
     r = run_cli("bench", "optimize", path, "--population", "2", "--generations", "3", "--json")
