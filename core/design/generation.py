@@ -29,8 +29,7 @@ WORST_COST = 1e12  # handed to the optimiser when a candidate cannot be scored (
 
 
 MAX_BATCH_SIMS = 12_000
-"""The most simulations one batch steps together (memory: about 12,000 of the quadruped
-fit in 24 GiB with their learners)."""
+"""The most simulations one batch steps together: it bounds a batch's memory."""
 
 
 def designs_per_batch(exp: Experiment) -> int:
