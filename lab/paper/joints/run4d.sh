@@ -1,0 +1,11 @@
+#!/bin/bash
+# The 4-D meta-policy walking the flat C_tau optimum, the nominal design and each half of
+# the change (lengths alone, gears alone): RMS torque and speed per joint, power, after
+# the paper's U = 5 adaptation, 100 episodes of 20 s, seed 0 (REPRODUCTION.md).
+export OMP_WAIT_POLICY=PASSIVE
+for d in "1.0 1.0 5.6 8.0" "0.6 0.8 3.0 9.06" "0.6 0.8 5.6 8.0" "1.0 1.0 3.0 9.06"; do
+  set -- $d
+  legforge evaluate --policy custom_quadruped-4d --set thigh_length_scale=$1 \
+    --set shank_length_scale=$2 --set hip_gear_ratio=$3 --set knee_gear_ratio=$4 \
+    --adapt 5 --episodes 100 --json > joints4d-$1-$2-$3-$4.json
+done
