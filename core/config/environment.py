@@ -117,6 +117,8 @@ class EnvironmentConfig(Section):
         if not isinstance(data, dict) or not data:
             return data  # no section: the defaults, which are the paper preset's, none given
         preset = data.get("preset", "paper")  # a section without one: the paper's, given
+        if not isinstance(preset, str):
+            return data  # not a name: the field's validation says what is valid
         return {"preset": preset, **ENVIRONMENT_PRESETS.get(preset, {}), **data}
 
 

@@ -185,8 +185,7 @@ def _loop(
             folder.append_evaluation(recorded[(g, i)])
             todo.remove(i)
         if todo:
-            # one simulation batch per worker (a candidate's cost does not depend on its
-            # batch); each result is recorded as it arrives
+            # tasks of a simulation batch each; each result is recorded as it arrives
 
             def record(k, res, g=g, first_new=first_new, todo=todo, margins=margins, entry=entry):
                 i = todo[k]
@@ -198,9 +197,8 @@ def _loop(
                     elapsed = time.perf_counter() - start
                     progress(Progress(g, generations, history, elapsed, done, len(todo), first_new))
 
-            run_tasks(
-                executor, [designs[i] for i in todo], exp.seed, record, designs_per_batch(exp)
-            )
+            batch = designs_per_batch(exp)  # a candidate's cost does not depend on its batch
+            run_tasks(executor, [designs[i] for i in todo], exp.seed, record, batch)
         generation = [recorded[(g, i)] for i in range(len(designs))]
         _tell(optimizer, designs, generation, exp.objective_names)
         history.extend(generation)
