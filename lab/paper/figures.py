@@ -1,0 +1,70 @@
+"""The figures REPRODUCTION.md reads off finished jobs, printed (seconds, no simulation).
+
+    python lab/paper/figures.py map lab/paper/maps/custom_quadruped-steps-hard-seed*
+    python lab/paper/figures.py run lab/paper/runs/4d_C_tau_flat-quick
+
+map: per objective the three cheapest cells of the seeds' mean map, the nominal cell, the
+cell (1.4, 1.4), the seed-to-seed rank correlation (two seeds or more); then the falls per
+100 scoring robots of each cell (``cells.jsonl``), the seeds' mean.
+run: the candidates' summed wall time, the mean per candidate of each generation, and the
+best so far after each generation.
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+
+def ranks(x):
+    return np.argsort(np.argsort(x.ravel()))
+
+
+def maps(folders):
+    data = [json.loads((f / "costmap.json").read_text()) for f in folders]
+    ax, ay = (np.asarray(a) for a in data[0]["axes"])
+    iy, ix = (int(np.argmin(np.abs(a - 1.0))) for a in (ay, ax))
+    for name in data[0]["objectives"]:
+        costs = [np.asarray(d["costs"][name], float) for d in data]
+        mean = np.mean(costs, axis=0)
+        cheapest = [
+            f"({ax[i % len(ax)]:.1f}, {ay[i // len(ax)]:.1f}) {mean.ravel()[i]:,.1f}"
+            for i in np.argsort(mean.ravel())[:3]
+        ]
+        line = f"{name}: {', '.join(cheapest)}; nominal {mean[iy, ix]:,.1f}"
+        line += f" ({100 * (1 - mean.min() / mean[iy, ix]):.1f}% above the cheapest);"
+        line += f" at (1.4, 1.4) {mean[-1, -1]:,.1f}"
+        if len(costs) > 1:
+            line += f"; rank correlation {np.corrcoef(ranks(costs[0]), ranks(costs[1]))[0, 1]:.2f}"
+        print(line)
+    falls = []
+    for f in folders:
+        robots = yaml.safe_load((f / "config.yaml").read_text())["adaptation"]["num_envs"]
+        count = np.zeros(len(ax) * len(ay))
+        for line in (f / "cells.jsonl").read_text().splitlines():
+            cell = json.loads(line)
+            count[cell["cell"]] = 100 * cell["metrics"]["falls"] / robots
+        falls.append(count.reshape(len(ay), len(ax)))
+    print(f"falls per 100 robots (rows shank {ay.min():g} to {ay.max():g}, columns thigh):")
+    print(np.round(np.mean(falls, axis=0)).astype(int))
+
+
+def run(folder):
+    lines = [json.loads(x) for x in (folder / "evaluations.jsonl").read_text().splitlines()]
+    print(f"candidates' wall time: {sum(e['wall_s'] for e in lines) / 60:.0f} min")
+    best = None
+    for g in sorted({e["generation"] for e in lines}):
+        gen = [e for e in lines if e["generation"] == g]
+        top = min(gen, key=lambda e: e["cost"])
+        best = top if best is None or top["cost"] < best["cost"] else best
+        design = ", ".join(f"{v:.3g}" for v in best["design"])
+        mean_s = np.mean([e["wall_s"] for e in gen])
+        said = f"best so far ({design}) {best['cost']:,.0f}"
+        print(f"generation {g}: {mean_s:.1f} s per candidate; {said}")
+
+
+if __name__ == "__main__":
+    kind, *paths = sys.argv[1:]
+    (maps if kind == "map" else run)([Path(p) for p in paths] if kind == "map" else Path(paths[0]))
