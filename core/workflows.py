@@ -455,7 +455,7 @@ def reproduce(
     terrain and seed, every optimisation), skipping what is finished; ``reproduce.json``'s
     contents and ``table`` (reproduce.md). ``dry_run``: only ``jobs``, each with whether
     it is done, what it has recorded and its wall time so far."""
-    from legforge.design.reproduce import listing, plan, run_matrix, table
+    from legforge.design.reproduce import listing, plan, run_matrix, table, whole_matrix
 
     jobs = plan(
         Path(directory), budget=budget, seeds=seeds, only=only, maps=maps, runs=runs,
@@ -464,7 +464,8 @@ def reproduce(
     root = Path(out).expanduser()
     if dry_run:
         return {"jobs": listing(jobs, root, grid)}
-    result = run_matrix(jobs, root, grid=grid, progress=progress)
+    reported = whole_matrix(Path(directory), budget=budget, seeds=seeds)  # earlier pieces too
+    result = run_matrix(jobs, root, grid=grid, progress=progress, reported=reported)
     return {**result, "table": table(result), "out": str(root)}
 
 

@@ -70,10 +70,26 @@ def plan(
     seeds, to show whether adaptation changes the answer; with ``quick``, each optimisation
     searches without adaptation and its verdict adapts the designs as the file does
     (``evaluation.verify_updates``), in ``runs/<stem>-quick``."""
+    exps = _experiments(directory, only)
+    return _jobs(exps, budget, seeds, maps=maps, runs=runs, unadapted=unadapted, quick=quick)
+
+
+def whole_matrix(directory: Path, *, budget: str | None = None, seeds: int = 2) -> list[Job]:
+    """Every job whose results the table reports, whichever were run this time: each map
+    with and without adaptation, each optimisation as the file has it and ``--quick``."""
+    exps = _experiments(directory, "*")
+    every = _jobs(exps, budget, seeds, maps=True, runs=True, unadapted=True, quick=False)
+    return every + _jobs(exps, budget, seeds, maps=False, runs=True, unadapted=False, quick=True)
+
+
+def _experiments(directory: Path, only: str) -> list[tuple[Path, Experiment]]:
     files = sorted(Path(directory).expanduser().glob(f"{only}.yaml"))
     if not files:
         raise UserError(f"reproduce {directory}: no experiment file matches {only}.yaml there.")
-    exps = [(f, load_experiment(f)) for f in files]
+    return [(f, load_experiment(f)) for f in files]
+
+
+def _jobs(exps, budget, seeds, *, maps, runs, unadapted, quick) -> list[Job]:
     jobs: list[Job] = []
     if maps:
         terrains: dict[str, Experiment] = {}
@@ -118,8 +134,13 @@ def _sized(exp: Experiment, budget: str | None, path: Path) -> Experiment:
     return override(exp, {"optimizer": size}, f"{given('budget', budget)} ({path})")
 
 
-def run_matrix(jobs: list[Job], out: Path, grid: int = 9, progress=None) -> dict:
-    """Run every job not finished yet; returns (and writes) the matrix's results."""
+def run_matrix(
+    jobs: list[Job], out: Path, grid: int = 9, progress=None, reported: list[Job] | None = None
+) -> dict:
+    """Run every job not finished yet; returns (and writes) the results of ``reported``
+    (default ``jobs``; ``whole_matrix``: whatever the folder holds, run in earlier pieces
+    too)."""
+    reported = jobs if reported is None else reported
     from legforge.design.costmap import costmap
     from legforge.design.optimization import optimize
     from legforge.design.report import report
@@ -146,8 +167,8 @@ def run_matrix(jobs: list[Job], out: Path, grid: int = 9, progress=None) -> dict
             maps = sorted((out / "maps").glob(f"{job.terrain}-seed*/costmap.json"))
             report(folder, maps[0].parent if maps else None)  # its path on the map
         walls[job.name] = clock.tick()
-        state.write_json("reproduce.json", collect(jobs, out, walls))
-    result = collect(jobs, out, walls)
+        state.write_json("reproduce.json", collect(reported, out, walls))
+    result = collect(reported, out, walls)
     state.write_json("reproduce.json", result)
     state.write_text("reproduce.md", table(result))
     return result
@@ -197,12 +218,13 @@ def collect(jobs: list[Job], out: Path, walls: dict) -> dict:
     """What is finished so far: each terrain's map optima, each run's answer."""
     maps: dict[str, list[dict]] = {}
     folders: dict[str, list[RunFolder]] = {}
-    for job in (j for j in jobs if j.kind == "map"):
-        folder = RunFolder(job.folder(out))
-        data = folder.read_json("costmap.json", derived=True)
-        if data is not None:
-            maps.setdefault(job.terrain, []).append(data)
-            folders.setdefault(job.terrain, []).append(folder)
+    for key in dict.fromkeys(j.terrain for j in jobs if j.kind == "map"):
+        for path in sorted((out / "maps").glob(f"{key}-seed*/costmap.json")):  # every seed run
+            folder = RunFolder(path.parent)
+            data = folder.read_json("costmap.json", derived=True)
+            if data is not None:
+                maps.setdefault(key, []).append(data)
+                folders.setdefault(key, []).append(folder)
     runs = {}
     for job in (j for j in jobs if j.kind == "run"):
         folder = RunFolder(job.folder(out))

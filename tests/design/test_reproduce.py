@@ -54,6 +54,8 @@ def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy,
     assert r.returncode == 0, r.stderr
     rho = json.loads((out / "reproduce.json").read_text())["adaptation"]["custom_quadruped-flat"]
     assert set(rho) == {"C_v", "C_tau", "C_p"} and all(-1 <= v <= 1 for v in rho.values())
+    md = (out / "reproduce.md").read_text()  # this piece ran maps only: the table keeps all
+    assert "| 2d_C_tau_flat |" in md and "| custom_quadruped-flat (2 seeds) | C_v |" in md
     r = run_cli("reproduce", papers, "--out", out, "--budget", "lots")
     assert r.returncode == 2 and "GENERATIONSxPOPULATION" in r.stderr
 
