@@ -72,9 +72,23 @@ def _state(job: dict) -> str:
     w = job["wall_s"]
     wall = None if not w else f"{w / 60:.0f} min" if w >= 60 else f"{w:.0f} s"
     if job["done"]:
-        return f"done ({wall})" if wall else "done"
+        return (f"done ({wall})" if wall else "done") + _checked(job)
     if job["recorded"]:
         what = "cells" if job["kind"] == "map" else "evaluations"
         so_far = f", {wall}" if wall else ""
         return f"part-way ({job['recorded']} of {job['planned']} {what}{so_far})"
     return "to run"
+
+
+def _checked(job: dict) -> str:
+    """What ``legforge verify`` said of a finished job, or that it is the next step."""
+    checks = job["checks"]
+    if not checks:
+        return "; not verified yet (legforge verify)" if job["kind"] == "run" else ""
+    said = [
+        ("" if job["kind"] == "run" else c["file"].removeprefix("verify-")[:-5] + " ")
+        + f"{c['improvement_percent']['mean']:.1f}% "
+        + ("holds" if c["established"] else "not established")
+        for c in checks
+    ]
+    return "; verified: " + ", ".join(said)

@@ -210,8 +210,23 @@ def listing(jobs: list[Job], out: Path, grid: int = 9) -> list[dict]:
             "recorded": lines.read_text().count("\n") if lines.exists() else 0,
             "planned": planned,
             "wall_s": (folder.read_json("wall.json", derived=True) or {}).get("wall_s"),
+            "checks": _checks(job, folder),
         })  # fmt: skip
     return listed
+
+
+def _checks(job: Job, folder: RunFolder) -> list[dict]:
+    """The specialised-policy checks (``legforge verify``) the job's folder holds: a run's
+    ``verify.json``, a map's pair files."""
+    names = ["verify.json"] if job.kind == "run" else sorted(
+        p.name for p in folder.path.glob("verify-*-against-*.json")
+    )  # fmt: skip
+    found = ((n, folder.read_json(n, derived=True)) for n in names)
+    return [
+        {"file": n, **{k: v[k] for k in ("improvement_percent", "established")}}
+        for n, v in found
+        if v is not None
+    ]
 
 
 def collect(jobs: list[Job], out: Path, walls: dict) -> dict:

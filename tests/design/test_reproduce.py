@@ -5,7 +5,7 @@ import json
 
 import yaml
 
-from legforge.design.reproduce import _checked, map_optima, plan, specialised
+from legforge.design.reproduce import _checked, listing, map_optima, plan, specialised
 from legforge.design.verdict import pair_file
 from legforge.runs.folder import RunFolder
 
@@ -44,6 +44,7 @@ def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy,
     assert r.returncode == 0, r.stderr
     assert "map custom_quadruped-flat-seed2: done (" in r.stdout
     assert "run 2d_C_tau_flat: part-way (3 of 3 evaluations, " in r.stdout
+    assert "run 2d_C_v_flat: done (" in r.stdout and "); not verified yet (legforge" in r.stdout
     r = run_cli(*args)
     assert r.returncode == 0, r.stderr
     assert r.stdout.count(": done") == 3 and "run 2d_C_tau_flat: running" in r.stdout
@@ -107,3 +108,21 @@ def test_a_map_optimum_carries_its_specialised_policy_check(tmp_path):
     assert out["C_v"]["verified"] == {**check, "established": True, "seeds": 8}
     assert out["C_p"]["verified"] is None
     assert "20.8% [19.6, 22.1], established (8 fresh seeds)" in _checked(out["C_v"]["verified"])
+
+
+def test_the_list_says_what_verify_found_for_each_finished_job(tmp_path):
+    (tmp_path / "2d_C_v_flat.yaml").write_text(
+        yaml.safe_dump({**TRAIN, "objective": {"type": "C_v"}})
+    )
+    out = tmp_path / "out"
+    mapped, run = plan(tmp_path, seeds=1)
+    check = {"improvement_percent": {"mean": 20.8, "low": 19.6, "high": 22.1}}
+    RunFolder(mapped.folder(out)).write_json(
+        pair_file("C_v", [0.7, 0.9], [1.0, 1.0]), {**check, "established": True}
+    )
+    RunFolder(run.folder(out)).write_json("verify.json", {**check, "established": False})
+    listed = {job["name"]: job["checks"] for job in listing([mapped, run], out)}
+    assert listed[mapped.name] == [
+        {"file": "verify-C_v-0.7-0.9-against-1-1.json", **check, "established": True}
+    ]
+    assert listed[run.name] == [{"file": "verify.json", **check, "established": False}]
