@@ -2,10 +2,17 @@
 
     python lab/paper/figures.py map lab/paper/maps/custom_quadruped-steps-hard-seed*
     python lab/paper/figures.py run lab/paper/runs/4d_C_tau_flat-quick
+    python lab/paper/figures.py floor lab/paper/maps/custom_quadruped-steps-hard-seed*
 
 map: per objective the three cheapest cells of the seeds' mean map, the nominal cell, the
 cell (1.4, 1.4), the seed-to-seed rank correlation (two seeds or more); then the falls per
 100 scoring robots of each cell (``cells.jsonl``), the seeds' mean.
+floor (two seeds or more): per objective, the seed-noise floor against the spread over
+designs: the std over seeds at the nominal cell and the median over cells (percent of the
+cell's mean), the spread of the mean map (percent of nominal), the optimum's improvement on
+each seed, how many seeds a paired 95% interval of that size and scatter needs to exclude
+zero, and how many cells lie within one median seed std of the optimum (the region one
+seed cannot split).
 run: the candidates' summed wall time, the mean per candidate of each generation, and the
 best so far after each generation.
 """
@@ -51,6 +58,33 @@ def maps(folders):
     print(np.round(np.mean(falls, axis=0)).astype(int))
 
 
+def floor(folders):
+    from scipy import stats
+
+    data = [json.loads((f / "costmap.json").read_text()) for f in folders]
+    ax, ay = (np.asarray(a) for a in data[0]["axes"])
+    iy, ix = (int(np.argmin(np.abs(a - 1.0))) for a in (ay, ax))
+    for name in data[0]["objectives"]:
+        costs = np.array([d["costs"][name] for d in data], float)  # (seeds, ny, nx)
+        mean, std = costs.mean(axis=0), costs.std(axis=0, ddof=1)
+        best = np.unravel_index(np.argmin(mean), mean.shape)
+        gain = 100 * (costs[:, iy, ix] - costs[:, best[0], best[1]]) / costs[:, iy, ix]
+        need = next(
+            (n for n in range(2, 65)
+             if stats.t.ppf(0.975, n - 1) * gain.std(ddof=1) / np.sqrt(n) < abs(gain.mean())),
+            None,
+        )  # fmt: skip
+        floor_ = np.median(std / mean)
+        within = int(np.sum(mean - mean[best] <= np.median(std)))
+        print(
+            f"{name}: seed std {100 * std[iy, ix] / mean[iy, ix]:.1f}% of nominal, median "
+            f"{100 * floor_:.1f}% over cells; spread {100 * np.ptp(mean) / mean[iy, ix]:.0f}% "
+            f"of nominal; optimum's gain per seed {', '.join(f'{g:.1f}%' for g in gain)}; "
+            f"seeds for an interval excluding 0: {need or 'over 64'}; "
+            f"cells within one seed std of the optimum: {within}"
+        )
+
+
 def run(folder):
     lines = [json.loads(x) for x in (folder / "evaluations.jsonl").read_text().splitlines()]
     print(f"candidates' wall time: {sum(e['wall_s'] for e in lines) / 60:.0f} min")
@@ -67,4 +101,7 @@ def run(folder):
 
 if __name__ == "__main__":
     kind, *paths = sys.argv[1:]
-    (maps if kind == "map" else run)([Path(p) for p in paths] if kind == "map" else Path(paths[0]))
+    if kind == "run":
+        run(Path(paths[0]))
+    else:
+        {"map": maps, "floor": floor}[kind]([Path(p) for p in paths])
