@@ -11,8 +11,9 @@ floor (two seeds or more): per objective, the seed-noise floor against the sprea
 designs: the std over seeds at the nominal cell and the median over cells (percent of the
 cell's mean), the spread of the mean map (percent of nominal), the optimum's improvement on
 each seed, how many seeds a paired 95% interval of that size and scatter needs to exclude
-zero, and how many cells lie within one median seed std of the optimum (the region one
-seed cannot split).
+zero, and how many other cells one seed cannot tell from the optimum (their mean gap to it
+within the seeds' scatter of that gap: the seed shifts every cell of a map alike, so the
+gap, not the cost, is what a map's ranking rests on).
 run: the candidates' summed wall time, the mean per candidate of each generation, and the
 best so far after each generation.
 """
@@ -75,13 +76,14 @@ def floor(folders):
             None,
         )  # fmt: skip
         floor_ = np.median(std / mean)
-        within = int(np.sum(mean - mean[best] <= np.median(std)))
+        gap = costs - costs[:, best[0], best[1]][:, None, None]  # each cell against the optimum
+        within = int(np.sum(gap.mean(axis=0) <= gap.std(axis=0, ddof=1))) - 1
         print(
             f"{name}: seed std {100 * std[iy, ix] / mean[iy, ix]:.1f}% of nominal, median "
             f"{100 * floor_:.1f}% over cells; spread {100 * np.ptp(mean) / mean[iy, ix]:.0f}% "
             f"of nominal; optimum's gain per seed {', '.join(f'{g:.1f}%' for g in gain)}; "
             f"seeds for an interval excluding 0: {need or 'over 64'}; "
-            f"cells within one seed std of the optimum: {within}"
+            f"cells not separable from the optimum by one seed: {within}"
         )
 
 
