@@ -320,6 +320,30 @@ def _print_verify(v: dict) -> None:
         f"{imp['mean']:.1f}%{interval}: {said}",
         highlight=False,
     )
+    if "halfway" in v:
+        _print_halfway(v)
+
+
+def _print_halfway(v: dict) -> None:
+    """The pair scored at the fine-tunes' halfway checkpoints, and whether it ranks alike."""
+    half, total = v["halfway"], v["fine_tune"]["iterations"]
+    imp = half["improvement_percent"]
+    interval = (
+        f" (95% interval {imp['low']:.1f}% to {imp['high']:.1f}%)" if len(v["seeds"]) > 1 else ""
+    )
+    said = (
+        f"the same ranking as at update {total}: settled"
+        if v["settled"]
+        else f"the ranking changed by update {total}, so it is not settled: it depends on "
+        f"where the fine-tunes stop (try --iterations {2 * total}, or a policy that walks "
+        "this terrain better)"
+    )
+    console.print(
+        f"at update {half['iteration']} of the fine-tunes: {v['objective']} "
+        f"{half['best_mean']:.4g} against {half['nominal_mean']:.4g}, improvement "
+        f"{imp['mean']:.1f}%{interval}: {said}",
+        highlight=False,
+    )
 
 
 def _print_provenance(record: dict | None) -> None:

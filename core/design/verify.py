@@ -6,7 +6,9 @@ The check the paper skipped: from the same meta-policy, fine-tune a specialised 
 the best design and another at the nominal design (equal samples, the run's environment,
 terrain and robot options), then score both on fresh seeds under the run's objective, each
 on its own design, with no further adaptation. The improvement, paired by seed with a 95%
-interval as in the verdict, goes to ``verify.json`` in the run folder.
+interval as in the verdict, goes to ``verify.json`` in the run folder. The fine-tunes'
+halfway checkpoints are scored the same way: where the two disagree (better, tie, worse),
+the ranking depends on where the fine-tune stops, and the check says it is not settled.
 
 Each fine-tune is a training run folder under ``RUN/verify/`` (best, nominal): a killed
 verify resumes them, and a finished one is not trained again.
@@ -62,21 +64,11 @@ def verify(
         )
     designs = _designs(exp, summary, design, against)
     fresh = _fresh_seeds(exp, seeds)  # checked before any training
-    weights = {}
+    finals = {}
     for label, values in designs.items():
         tuned = fine_tune_experiment(trained, values, iterations)
         where = design_label(values) if pair else label
-        last = _fine_tune(tuned, folder.path / "verify" / where, progress, where)
-        payload = load_checkpoint(last)
-        weights[label] = {"actor": payload["actor"], "critic": payload["critic"]}
-    scorers = {label: _scorer(exp, w) for label, w in weights.items()}
-
-    def score(cells, seed):  # each design with its own controller, on the same seed
-        return [
-            scorers[label].evaluate([np.array(d)], seed)[0]["cost"]
-            for label, d in zip(designs, cells, strict=True)
-        ]
-
+        finals[label] = _fine_tune(tuned, folder.path / "verify" / where, progress, where)
     result = {
         "objective": exp.objective_names[0],
         "best_design": designs["best"],
@@ -86,10 +78,48 @@ def verify(
             "samples": iterations * exp.training.num_envs * exp.training.steps_per_env,
             "from": exp.policy,
         },
-        **verdict(score, designs["best"], designs["nominal"], [], fresh),
+        **_pair_verdict(exp, designs, finals, fresh),
     }
-    result.pop("runners_up")
+    halves = {
+        label: last.parent / f"model_{halfway(iterations)}.pt" for label, last in finals.items()
+    }
+    if iterations > 1 and all(path.exists() for path in halves.values()):
+        half = _pair_verdict(exp, designs, halves, fresh)
+        keep = ("best_mean", "nominal_mean", "improvement_percent", "established")
+        result["halfway"] = {"iteration": halfway(iterations), **{k: half[k] for k in keep}}
+        result["settled"] = outcome(half) == outcome(result)
     return _written(folder, result, summary if not pair else None)
+
+
+def halfway(iterations: int) -> int:
+    """The fine-tunes' checkpoint interval, and the update whose checkpoints are scored too:
+    a ranking that differs there and at the end depends on where the fine-tune stops."""
+    return max(1, iterations // 2)
+
+
+def outcome(v: dict) -> str:
+    """``better``, ``worse`` (the first design than the second, beyond the interval) or
+    ``tie``."""
+    imp = v["improvement_percent"]
+    return "better" if v["established"] else "worse" if imp["high"] < 0 else "tie"
+
+
+def _pair_verdict(exp: Experiment, designs: dict, checkpoints: dict, fresh: list[int]) -> dict:
+    """Each design scored with its own checkpoint's weights on the same fresh seeds."""
+    scorers = {}
+    for label, path in checkpoints.items():
+        payload = load_checkpoint(path)
+        scorers[label] = _scorer(exp, {"actor": payload["actor"], "critic": payload["critic"]})
+
+    def score(cells, seed):  # each design with its own controller, on the same seed
+        return [
+            scorers[label].evaluate([np.array(d)], seed)[0]["cost"]
+            for label, d in zip(designs, cells, strict=True)
+        ]
+
+    result = verdict(score, designs["best"], designs["nominal"], [], fresh)
+    result.pop("runners_up")
+    return result
 
 
 def _fresh_seeds(exp: Experiment, seeds: int | None) -> list[int]:
@@ -192,11 +222,13 @@ def _run(folder: RunFolder, optimised: bool = True) -> tuple[Experiment, dict]:
 def fine_tune_experiment(exp: Experiment, design: list[float], iterations: int) -> Experiment:
     """A specialised training at ``design`` from the run's policy, on the run's terrain."""
     tuned = with_algorithm(exp, "specialised")
-    tuned = override(
-        tuned,
-        {"training": {"iterations": iterations, "init_policy": exp.policy, "terrains": None}},
-        "verify",
-    )
+    training = {
+        "iterations": iterations,
+        "checkpoint_every": halfway(iterations),  # scored too: is the ranking settled?
+        "init_policy": exp.policy,
+        "terrains": None,
+    }
+    tuned = override(tuned, {"training": training}, "verify")
     values = dict(zip(exp.design_names, map(float, design), strict=True))
     return with_nominal(tuned, values, "design_values")
 

@@ -45,10 +45,15 @@ def test_verify_fine_tunes_both_designs_and_reports_the_improvement(meta_policy,
         assert [d["nominal"] for d in config["robot"]["design"]] == design
         assert config["training"]["init_policy"] == str(meta_policy)
     assert "improvement" in r.stdout and "verify (" in r.stdout
+    # the fine-tunes' halfway checkpoints (update 1 of 2) scored on the same seeds
+    assert v["halfway"]["iteration"] == 1 and isinstance(v["settled"], bool)
+    assert v["halfway"]["best_mean"] != v["best_mean"]  # other weights: other costs
+    assert (run / "verify" / "best" / "checkpoints" / "model_1.pt").exists()
+    assert "at update 1 of the fine-tunes: C_tau " in " ".join(r.stdout.split())
     # the README's verify output (a long run) has the form this one has, numbers aside
     readme = (ROOT / "README.md").read_text()
     shown = readme[readme.index("```\nverify (") + 4 :].split("```")[0]
-    printed = r.stdout[r.stdout.index("verify (") :].split("\nwritten to")[0]
+    printed = r.stdout[r.stdout.index("verify (") :].split("\nat update")[0]
     assert _form(shown) == _form(printed)
     stamp = (run / "verify" / "best" / "checkpoints" / "last.pt").stat().st_mtime_ns
     r = run_cli("verify", run, "--iterations", 2, "--seeds", 2)  # finished: scored, not trained
@@ -98,3 +103,31 @@ def test_verify_refuses_a_folder_without_an_optimum(tmp_path):
     assert r.returncode == 2 and "no finished optimisation there" in r.stderr
     r = run_cli("verify", tmp_path, "--design", "thigh_length_scale=1", "--against", "a=1")
     assert r.returncode == 2 and "no config.yaml there" in r.stderr
+
+
+def test_a_ranking_that_changes_between_the_halfway_and_the_last_checkpoints_is_not_settled():
+    from legforge.cli import console
+    from legforge.cli.design import _print_halfway
+    from legforge.design.verify import halfway, outcome
+
+    def said(mean, low, high):
+        return {"improvement_percent": {"mean": mean, "low": low, "high": high},
+                "established": low > 0}  # fmt: skip
+
+    assert [outcome(said(*x)) for x in ((5, 1, 9), (0, -3, 3), (-25, -28, -21))] == [
+        "better",
+        "tie",
+        "worse",
+    ]
+    assert (halfway(100), halfway(2), halfway(1)) == (50, 1, 1)
+    v = {
+        "objective": "C_v", "seeds": list(range(8)), "fine_tune": {"iterations": 100},
+        "settled": outcome(said(-24.7, -27.9, -21.5)) == outcome(said(-0.05, -3.1, 3.0)),
+        "halfway": {"iteration": 50, "best_mean": 105.4, "nominal_mean": 105.4,
+                    **said(-0.05, -3.1, 3.0)},
+    }  # fmt: skip
+    with console.capture() as out:
+        _print_halfway(v)
+    text = " ".join(out.get().split())
+    assert "at update 50 of the fine-tunes: C_v 105.4 against 105.4" in text
+    assert "the ranking changed by update 100, so it is not settled" in text
