@@ -323,6 +323,7 @@ def specialised(optima: dict, folders: list[RunFolder]) -> dict:
                 "improvement_percent": check["improvement_percent"],
                 "established": check["established"],
                 "seeds": len(check["seeds"]),
+                "settled": check.get("settled"),  # None: no halfway checkpoints scored
             }
         )
     return optima
@@ -341,7 +342,10 @@ def _checked(v: dict | None) -> str:
     if v is None:
         return "not yet"
     said = "established" if v["established"] else "not established"
-    return f"{_pct(v['improvement_percent'])}, {said} ({v['seeds']} fresh seeds)"
+    unsettled = ", not settled (it changed from the fine-tunes' halfway)" * (
+        v.get("settled") is False
+    )
+    return f"{_pct(v['improvement_percent'])}, {said} ({v['seeds']} fresh seeds){unsettled}"
 
 
 def table(result: dict) -> str:

@@ -105,9 +105,11 @@ def test_a_map_optimum_carries_its_specialised_policy_check(tmp_path):
         pair_file("C_tau", [1.0, 0.9], [1.0, 1.0]), {**check, "established": True, "seeds": [0, 1]}
     )  # another objective's: not C_p's
     out = specialised(optima, [RunFolder(tmp_path / "map-seed1"), folder])
-    assert out["C_v"]["verified"] == {**check, "established": True, "seeds": 8}
+    assert out["C_v"]["verified"] == {**check, "established": True, "seeds": 8, "settled": None}
     assert out["C_p"]["verified"] is None
-    assert "20.8% [19.6, 22.1], established (8 fresh seeds)" in _checked(out["C_v"]["verified"])
+    assert _checked(out["C_v"]["verified"]) == "20.8% [19.6, 22.1], established (8 fresh seeds)"
+    flipped = {**out["C_v"]["verified"], "settled": False}
+    assert _checked(flipped).endswith("not settled (it changed from the fine-tunes' halfway)")
 
 
 def test_the_list_says_what_verify_found_for_each_finished_job(tmp_path):
