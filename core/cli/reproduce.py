@@ -89,6 +89,7 @@ def _checked(job: dict) -> str:
         ("" if job["kind"] == "run" else c["file"].removeprefix("verify-")[:-5] + " ")
         + f"{c['improvement_percent']['mean']:.1f}% "
         + ("holds" if c["established"] else "not established")
+        + (" (not settled)" if c["settled"] is False else "")
         for c in checks
     ]
     return "; verified: " + ", ".join(said)

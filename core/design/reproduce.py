@@ -223,7 +223,7 @@ def _checks(job: Job, folder: RunFolder) -> list[dict]:
     )  # fmt: skip
     found = ((n, folder.read_json(n, derived=True)) for n in names)
     return [
-        {"file": n, **{k: v[k] for k in ("improvement_percent", "established")}}
+        {"file": n, **{k: v.get(k) for k in ("improvement_percent", "established", "settled")}}
         for n, v in found
         if v is not None
     ]

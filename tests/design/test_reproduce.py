@@ -125,6 +125,9 @@ def test_the_list_says_what_verify_found_for_each_finished_job(tmp_path):
     RunFolder(run.folder(out)).write_json("verify.json", {**check, "established": False})
     listed = {job["name"]: job["checks"] for job in listing([mapped, run], out)}
     assert listed[mapped.name] == [
-        {"file": "verify-C_v-0.7-0.9-against-1-1.json", **check, "established": True}
+        {"file": "verify-C_v-0.7-0.9-against-1-1.json", **check, "established": True,
+         "settled": None}
+    ]  # fmt: skip
+    assert listed[run.name] == [
+        {"file": "verify.json", **check, "established": False, "settled": None}
     ]
-    assert listed[run.name] == [{"file": "verify.json", **check, "established": False}]
