@@ -15,11 +15,7 @@ import json
 import sys
 from pathlib import Path
 
-import numpy as np
-
-from legforge.design.verdict import verdict
-from legforge.design.verify import _fresh_seeds, _run, _scored_under, _scorer
-from legforge.learn.checkpoints import load_checkpoint
+from legforge.design.verify import _fresh_seeds, _pair_verdict, _run, _scored_under
 from legforge.runs.folder import RunFolder
 
 
@@ -27,20 +23,12 @@ def main(folder, objective, *pairs):
     run = RunFolder(Path(folder).expanduser())
     exp, _ = _run(run, optimised=False)
     exp = _scored_under(run, exp, objective)
-    designs, scorers = [], []
-    for pair in pairs:
+    designs, checkpoints = {}, {}
+    for label, pair in zip(("best", "nominal"), pairs, strict=True):
         values, path = pair.split("=", 1)
-        payload = load_checkpoint(Path(path).expanduser())
-        designs.append([float(v) for v in values.split(",")])
-        scorers.append(_scorer(exp, {"actor": payload["actor"], "critic": payload["critic"]}))
-
-    def score(cells, seed):
-        return [
-            s.evaluate([np.array(d)], seed)[0]["cost"] for s, d in zip(scorers, cells, strict=True)
-        ]
-
-    result = verdict(score, designs[0], designs[1], [], _fresh_seeds(exp, None))
-    result.pop("runners_up")
+        designs[label] = [float(v) for v in values.split(",")]
+        checkpoints[label] = Path(path).expanduser()
+    result = _pair_verdict(exp, designs, checkpoints, _fresh_seeds(exp, None))
     print(json.dumps(result, indent=1))
 
 
