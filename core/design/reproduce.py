@@ -8,7 +8,8 @@ Two kinds of job, each with its own folder under ``out``:
   improvement over the nominal design paired by seed (95% interval);
 - ``runs/<file stem>``: every file's optimisation, at its own budget or at ``budget``
   (generations x population), with its verdict; on 2-D, its path drawn on the terrain's map.
-A job whose result file exists is skipped; an optimisation killed part-way resumes from its
+Each terrain's map averaged over its seeds goes to ``maps/<terrain>-mean`` (``costmap.json``
+and one figure per objective). A job whose result file exists is skipped; an optimisation killed part-way resumes from its
 evaluations, a map from its scored cells. So a rerun of the same command continues the
 matrix where it stopped; each job's wall time (``wall.json`` in its folder) adds up its
 pieces. ``reproduce.json`` and ``reproduce.md`` (the table) are written after every job.
@@ -164,10 +165,12 @@ def run_matrix(
             )
         else:
             optimize(job.exp, folder, resume=resume, progress=clock.tick)
-            maps = sorted((out / "maps").glob(f"{job.terrain}-seed*/costmap.json"))
-            report(folder, maps[0].parent if maps else None)  # its path on the map
+            report(folder, mean_map(out, job.terrain))  # its path on the terrain's map
         walls[job.name] = clock.tick()
         state.write_json("reproduce.json", collect(reported, out, walls))
+    for key in dict.fromkeys(j.terrain for j in reported if j.kind == "map"):
+        if (mean := mean_map(out, key)) is not None:
+            report(mean)  # the map whose optima the table reads, drawn per objective
     result = collect(reported, out, walls)
     state.write_json("reproduce.json", result)
     state.write_text("reproduce.md", table(result))
@@ -189,6 +192,30 @@ class JobClock:
         if self.folder.path.is_dir():
             self.folder.write_json("wall.json", {"wall_s": wall})
         return wall
+
+
+def mean_map(out: Path, key: str) -> Path | None:
+    """The terrain's map averaged over every seed the folder holds, in
+    ``maps/<terrain>-mean/costmap.json`` (remade from the seeds' maps each time; ``seeds``
+    names them), or None before any seed's map is finished."""
+    maps = [
+        (path.parent.name, RunFolder(path.parent).read_json("costmap.json", derived=True))
+        for path in sorted((out / "maps").glob(f"{key}-seed*/costmap.json"))
+    ]
+    maps = [(name, data) for name, data in maps if data is not None]
+    if not maps:
+        return None
+    maps = [m for m in maps if m[1]["axes"] == maps[0][1]["axes"]]  # one grid: the first's
+    costs = {}
+    for name in maps[0][1]["objectives"]:
+        seeds = np.array([data["costs"][name] for _, data in maps], dtype=float)  # null: NaN
+        scored = ~np.isnan(seeds).all(axis=0)  # a cell no seed scored stays null
+        mean = np.where(scored, np.nanmean(np.where(scored, seeds, 0.0), axis=0), np.nan)
+        costs[name] = np.where(np.isnan(mean), None, mean).tolist()
+    folder = RunFolder(out / "maps" / f"{key}-mean")
+    folder.path.mkdir(parents=True, exist_ok=True)
+    folder.write_json("costmap.json", {**maps[0][1], "costs": costs, "seeds": [n for n, _ in maps]})
+    return folder.path
 
 
 def listing(jobs: list[Job], out: Path, grid: int = 9) -> list[dict]:

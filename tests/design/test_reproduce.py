@@ -3,6 +3,7 @@ terrain and seed, every optimisation, a table; a rerun skips what is finished.""
 
 import json
 
+import numpy as np
 import yaml
 
 from legforge.design.reproduce import _checked, listing, map_optima, plan, specialised
@@ -23,9 +24,17 @@ def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy,
     r = run_cli(*args)
     assert r.returncode == 0, r.stderr
     assert sorted(p.name for p in (out / "maps").iterdir()) == [
+        "custom_quadruped-flat-mean",
         "custom_quadruped-flat-seed2",
         "custom_quadruped-flat-seed3",
     ]
+    mean = json.loads((out / "maps" / "custom_quadruped-flat-mean" / "costmap.json").read_text())
+    seeds = [json.loads((out / "maps" / s / "costmap.json").read_text()) for s in mean["seeds"]]
+    assert mean["seeds"] == ["custom_quadruped-flat-seed2", "custom_quadruped-flat-seed3"]
+    for name in ("C_v", "C_tau", "C_p"):  # each cell the mean of the seeds' costs
+        pairs = zip(*(np.ravel(s["costs"][name]) for s in seeds), strict=True)
+        assert np.allclose(np.ravel(mean["costs"][name]), [(a + b) / 2 for a, b in pairs])
+        assert (out / "maps" / "custom_quadruped-flat-mean" / f"costmap_{name}.png").exists()
     result = json.loads((out / "reproduce.json").read_text())
     optima = result["maps"]["custom_quadruped-flat"]
     assert optima["seeds"] == 2 and set(optima) >= {"C_v", "C_tau", "C_p"}
