@@ -9,8 +9,8 @@ Two kinds of job, each with its own folder under ``out``:
 - ``runs/<file stem>``: every file's optimisation, at its own budget or at ``budget``
   (generations x population), with its verdict; on 2-D, its path drawn on the terrain's map.
 Each terrain's map averaged over its seeds goes to ``maps/<terrain>-mean`` (``costmap.json``
-and one figure per objective). A job whose result file exists is skipped; an optimisation killed part-way resumes from its
-evaluations, a map from its scored cells. So a rerun of the same command continues the
+and one figure per objective). A job whose result file exists is skipped; an optimisation
+killed part-way resumes from its evaluations, a map from its scored cells. So a rerun of the same command continues the
 matrix where it stopped; each job's wall time (``wall.json`` in its folder) adds up its
 pieces. ``reproduce.json`` and ``reproduce.md`` (the table) are written after every job.
 """
