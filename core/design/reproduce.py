@@ -10,9 +10,9 @@ Two kinds of job, each with its own folder under ``out``:
   (generations x population), with its verdict; on 2-D, its path drawn on the terrain's map.
 Each terrain's map averaged over its seeds goes to ``maps/<terrain>-mean`` (``costmap.json``
 and one figure per objective). A job whose result file exists is skipped; an optimisation
-killed part-way resumes from its evaluations, a map from its scored cells. So a rerun of the same command continues the
-matrix where it stopped; each job's wall time (``wall.json`` in its folder) adds up its
-pieces. ``reproduce.json`` and ``reproduce.md`` (the table) are written after every job.
+killed part-way resumes from its evaluations, a map from its scored cells. So a rerun of
+the same command continues the matrix where it stopped; each job's wall time (``wall.json``
+in its folder) adds up its pieces. ``reproduce.json`` and ``reproduce.md`` (the table) are written after every job.
 """
 
 from __future__ import annotations
