@@ -12,7 +12,8 @@ Each terrain's map averaged over its seeds goes to ``maps/<terrain>-mean`` (``co
 and one figure per objective). A job whose result file exists is skipped; an optimisation
 killed part-way resumes from its evaluations, a map from its scored cells. So a rerun of
 the same command continues the matrix where it stopped; each job's wall time (``wall.json``
-in its folder) adds up its pieces. ``reproduce.json`` and ``reproduce.md`` (the table) are written after every job.
+in its folder) adds up its pieces. ``reproduce.json`` and ``reproduce.md`` (the table) are
+written after every job.
 """
 
 from __future__ import annotations
