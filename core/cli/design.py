@@ -322,6 +322,12 @@ def _print_verify(v: dict) -> None:
     )
     if "halfway" in v:
         _print_halfway(v)
+    for label, twin in v["fine_tune"].get("reused", {}).items():
+        console.print(
+            f"the {label} design's fine-tune was copied from {twin}, made there for the same "
+            "design, policy, terrain and training",
+            highlight=False,
+        )
 
 
 def _print_halfway(v: dict) -> None:

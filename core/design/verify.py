@@ -11,7 +11,8 @@ halfway checkpoints are scored the same way: where the two disagree (better, tie
 the ranking depends on where the fine-tune stops, and the check says it is not settled.
 
 Each fine-tune is a training run folder under ``RUN/verify/`` (best, nominal): a killed
-verify resumes them, and a finished one is not trained again.
+verify resumes them, and a finished one is not trained again; one that a run folder beside
+RUN made for the same design and training is copied (``fine_tune.reused``).
 """
 
 from __future__ import annotations
@@ -64,11 +65,14 @@ def verify(
         )
     designs = _designs(exp, summary, design, against)
     fresh = _fresh_seeds(exp, seeds)  # checked before any training
-    finals = {}
+    finals, reused = {}, {}
     for label, values in designs.items():
         tuned = fine_tune_experiment(trained, values, iterations)
         where = design_label(values) if pair else label
-        finals[label] = _fine_tune(tuned, folder.path / "verify" / where, progress, where)
+        out = folder.path / "verify" / where
+        if (twin := made_before(tuned, out)) is not None:
+            reused[label] = str(twin)
+        finals[label] = _fine_tune(tuned, out, progress, where, twin)
     result = {
         "objective": exp.objective_names[0],
         "best_design": designs["best"],
@@ -77,6 +81,7 @@ def verify(
             "iterations": iterations,
             "samples": iterations * exp.training.num_envs * exp.training.steps_per_env,
             "from": exp.policy,
+            **({"reused": reused} if reused else {}),
         },
         **_pair_verdict(exp, designs, finals, fresh),
     }
@@ -233,8 +238,41 @@ def fine_tune_experiment(exp: Experiment, design: list[float], iterations: int) 
     return with_nominal(tuned, values, "design_values")
 
 
-def _fine_tune(exp: Experiment, out: Path, progress, label: str) -> Path:
+# What a fine-tune's training depends on: the rest of the experiment (objective,
+# optimiser, adaptation, evaluation, output) only scores or names it.
+TRAINED_UNDER = ("seed", "policy", "environment", "robot", "terrain", "training", "backend")
+
+
+def made_before(exp: Experiment, out: Path) -> Path | None:
+    """A finished fine-tune of the same experiment in a run folder beside this one
+    (``<sibling>/verify/*``): the same design, policy, terrain, environment, robot options,
+    training and seed make the same fine-tune, so it is copied instead of made again (a
+    matrix's runs all fine-tune their nominal design). None where ``out`` has a checkpoint
+    of its own or no sibling has one."""
+    if RunFolder(out).last_checkpoint.exists():
+        return None
+    run = out.parent.parent
+    wanted = {k: v for k, v in exp.model_dump(mode="json").items() if k in TRAINED_UNDER}
+    for config in sorted(run.parent.glob("*/verify/*/config.yaml")):
+        twin = RunFolder(config.parent)
+        if twin.path.parent.parent == run or not twin.last_checkpoint.exists():
+            continue
+        saved = yaml.safe_load(config.read_text()) or {}
+        if {k: saved.get(k) for k in TRAINED_UNDER} != wanted:
+            continue
+        if load_checkpoint(twin.last_checkpoint)["iteration"] >= exp.training.iterations:
+            return twin.path
+    return None
+
+
+def _fine_tune(exp: Experiment, out: Path, progress, label: str, twin: Path | None) -> Path:
     folder = RunFolder(out)
+    if twin is not None:
+        import shutil
+
+        shutil.rmtree(out, ignore_errors=True)  # killed before its first checkpoint
+        shutil.copytree(twin, out)
+        return folder.last_checkpoint
     if folder.last_checkpoint.exists():
         if load_checkpoint(folder.last_checkpoint)["iteration"] >= exp.training.iterations:
             return folder.last_checkpoint  # finished before

@@ -6,7 +6,10 @@ import re
 
 import yaml
 
+from legforge.config.loader import load_experiment
+from legforge.config.overrides import override
 from legforge.design.verdict import verify_seeds
+from legforge.design.verify import made_before
 
 from ..conftest import ROOT, TRAIN, run_cli
 
@@ -96,6 +99,40 @@ def test_verify_fine_tunes_both_designs_and_reports_the_improvement(meta_policy,
     assert r.returncode == 0, r.stderr
     assert "at (0.800, 1.000) against" in " ".join(r.stdout.split())
     assert (only / "verify-C_v-0.8-1-against-1-1.json").exists()
+
+
+def test_a_fine_tune_made_beside_the_run_for_the_same_training_is_copied(meta_policy, tmp_path):
+    runs = {}
+    for cost in ("C_v", "C_tau"):  # two files of one matrix: only the objective differs
+        data = {
+            **TRAIN,
+            "objective": {"type": cost},
+            "optimizer": {**TRAIN["optimizer"], "generations": 1},
+        }
+        (tmp_path / f"{cost}.yaml").write_text(yaml.safe_dump(data))
+        runs[cost] = tmp_path / "runs" / cost
+        r = run_cli(
+            "optimize", tmp_path / f"{cost}.yaml", "--policy", meta_policy, "--out", runs[cost]
+        )
+        assert r.returncode == 0, r.stderr
+    r = run_cli("verify", runs["C_v"], "--iterations", 2, "--seeds", 2)
+    assert r.returncode == 0, r.stderr
+    assert "reused" not in json.loads((runs["C_v"] / "verify.json").read_text())["fine_tune"]
+    r = run_cli("verify", runs["C_tau"], "--iterations", 2, "--seeds", 2)
+    assert r.returncode == 0, r.stderr
+    v = json.loads((runs["C_tau"] / "verify.json").read_text())
+    first = runs["C_v"] / "verify" / "nominal"
+    assert v["fine_tune"]["reused"]["nominal"] == str(first)
+    assert "nominal design's fine-tune was copied from" in " ".join(r.stdout.split())
+    copied = runs["C_tau"] / "verify" / "nominal" / "checkpoints"
+    for name in ("last.pt", "model_1.pt"):  # the halfway checkpoint too
+        assert (copied / name).read_bytes() == (first / "checkpoints" / name).read_bytes()
+    # anything that changes the training makes a fine-tune of its own
+    exp = load_experiment(copied.parent / "config.yaml")
+    elsewhere = tmp_path / "runs" / "other" / "verify" / "nominal"
+    assert made_before(exp, elsewhere) in {first, copied.parent}  # either run's
+    for change in ({"seed": 1}, {"training": {"iterations": 3}}, {"terrain": {"type": "hills"}}):
+        assert made_before(override(exp, change, "test"), elsewhere) is None
 
 
 def test_verify_refuses_a_folder_without_an_optimum(tmp_path):
