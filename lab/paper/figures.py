@@ -3,6 +3,8 @@
     python lab/paper/figures.py map lab/paper/maps/custom_quadruped-steps-hard-seed*
     python lab/paper/figures.py run lab/paper/runs/4d_C_tau_flat-quick
     python lab/paper/figures.py floor lab/paper/maps/custom_quadruped-steps-hard-seed*
+    python lab/paper/figures.py adaptation lab/paper/maps/custom_quadruped-steps-hard-seed* \
+        lab/paper/maps/custom_quadruped-steps-hard-unadapted-seed*
 
 map: per objective the three cheapest cells of the seeds' mean map, the nominal cell, the
 cell (1.4, 1.4), the seed-to-seed rank correlation (two seeds or more); then the falls per
@@ -14,6 +16,9 @@ each seed, how many seeds a paired 95% interval of that size and scatter needs t
 zero, and how many other cells one seed cannot tell from the optimum (their mean gap to it
 within the seeds' scatter of that gap: the seed shifts every cell of a map alike, so the
 gap, not the cost, is what a map's ranking rests on).
+adaptation (the adapted seeds' folders, then as many unadapted ones): per objective, the
+unadapted mean map over the adapted one (median, range, cells where it is lower) and each
+seed's cost at the nominal cell, adapted and unadapted.
 run: the candidates' summed wall time, the mean per candidate of each generation, and the
 best so far after each generation.
 """
@@ -87,6 +92,26 @@ def floor(folders):
         )
 
 
+def adaptation(folders):
+    half = len(folders) // 2
+    adapted, bare = (
+        [json.loads((f / "costmap.json").read_text()) for f in part]
+        for part in (folders[:half], folders[half:])
+    )
+    ax, ay = (np.asarray(a) for a in adapted[0]["axes"])
+    iy, ix = (int(np.argmin(np.abs(a - 1.0))) for a in (ay, ax))
+    for name in adapted[0]["objectives"]:
+        a, u = (np.array([d["costs"][name] for d in ds], float) for ds in (adapted, bare))
+        ratio = u.mean(axis=0) / a.mean(axis=0)
+        print(
+            f"{name}: unadapted / adapted median {np.median(ratio):.3f} "
+            f"({ratio.min():.3f} to {ratio.max():.3f}), lower at {int((ratio < 1).sum())} of "
+            f"{ratio.size} cells; nominal per seed adapted "
+            f"{', '.join(f'{c:,.1f}' for c in a[:, iy, ix])}, unadapted "
+            f"{', '.join(f'{c:,.1f}' for c in u[:, iy, ix])}"
+        )
+
+
 def run(folder):
     lines = [json.loads(x) for x in (folder / "evaluations.jsonl").read_text().splitlines()]
     print(f"candidates' wall time: {sum(e['wall_s'] for e in lines) / 60:.0f} min")
@@ -106,4 +131,4 @@ if __name__ == "__main__":
     if kind == "run":
         run(Path(paths[0]))
     else:
-        {"map": maps, "floor": floor}[kind]([Path(p) for p in paths])
+        {"map": maps, "floor": floor, "adaptation": adaptation}[kind]([Path(p) for p in paths])
