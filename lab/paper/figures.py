@@ -19,8 +19,9 @@ gap, not the cost, is what a map's ranking rests on).
 adaptation (the adapted seeds' folders, then as many unadapted ones): per objective, the
 unadapted mean map over the adapted one (median, range, cells where it is lower) and each
 seed's cost at the nominal cell, adapted and unadapted.
-run: the candidates' summed wall time, the mean per candidate of each generation, and the
-best so far after each generation.
+run: the candidates' summed wall time, the mean per candidate of each generation, the
+best so far after each generation, and the generations whose every design lies within 0.05
+of the best.
 """
 
 import json
@@ -124,6 +125,17 @@ def run(folder):
         mean_s = np.mean([e["wall_s"] for e in gen])
         said = f"best so far ({design}) {best['cost']:,.0f}"
         print(f"generation {g}: {mean_s:.1f} s per candidate; {said}")
+    final = np.asarray(min(lines, key=lambda e: e["cost"])["design"])
+    near = [
+        g
+        for g in sorted({e["generation"] for e in lines})
+        if all(
+            np.linalg.norm(np.asarray(e["design"]) - final) < 0.05
+            for e in lines
+            if e["generation"] == g
+        )
+    ]
+    print(f"generations whose every design lies within 0.05 of the best: {near}")
 
 
 if __name__ == "__main__":
