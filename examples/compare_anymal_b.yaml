@@ -1,8 +1,9 @@
-# Meta against naive at equal samples for ANYmal B: the Reptile meta-policy
-# anymal_b and the naive policy anymal_b-naive (both went on from the naive run's update
-# 210 with about equal samples, 6.0M and 6.14M) over a 3 x 3 grid of thigh and shank scale,
-# each before and after the same 5 adaptation updates, on 2 seeds of 32 episodes of 20 s;
-# flat ground. About 8 minutes on 2 cores:
+# Meta against naive at equal samples for ANYmal B: the Reptile meta-policy anymal_b and
+# the naive policy anymal_b-naive (each trained in three stages from the naive run's update
+# 210, the last two under the relief lift: 31.5M and 31.7M samples) over a 3 x 3 grid of
+# thigh and shank scale, each before and after the same 5 adaptation updates, on 2 seeds
+# of 32 episodes of 20 s; flat ground. About 10 minutes on 2 cores (on mid hills or mid
+# steps: --terrain hills:mid, --terrain steps:mid):
 #   legforge compare examples/compare_anymal_b.yaml
 robot:
   type: anymal_b

@@ -1,6 +1,7 @@
-# Stage 1 of the ANYmal B policies for rough ground, its naive twin: anymal_b-naive fine-
-# tuned under the relief lift (500 PPO updates, 12.8M samples), the recipe of the 2-D pair
-# (MODELS.md). The shipped weights are the mean of both stages' late checkpoints.
+# Stage 1 of the ANYmal B policies for rough ground, its naive twin: anymal_b-naive's
+# first stage (train_naive_anymal_b_terrain.yaml) fine-tuned under the relief lift (500
+# PPO updates, 12.8M samples), the recipe of the 2-D pair (MODELS.md). The shipped
+# anymal_b-naive is the mean of both stages' late checkpoints.
 #   legforge train examples/train_naive_anymal_b_relief.yaml \
 #     --out ~/legforge-runs/naive-anymal-b-relief/run
 robot:
@@ -24,5 +25,5 @@ training:
     - {type: flat}
     - {type: hills}
     - {type: steps}
-  init_policy: anymal_b-naive
+  init_policy: ~/legforge-runs/naive-anymal-b  # its first stage (anymal_b-naive until 2026-12-22)
 seed: 0

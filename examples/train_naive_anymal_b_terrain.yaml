@@ -1,4 +1,4 @@
-# The shipped anymal_b-naive policy: plain PPO over ANYmal B's thigh and shank scale in
+# The first stage of the anymal_b-naive policy (shipped as anymal_b-naive until 2026-12-22): plain PPO over ANYmal B's thigh and shank scale in
 # [0.6, 1.4] on flat ground, hills and steps mixed (each terrain its own columns of the
 # curriculum), with the recipe of custom_quadruped-2d-naive (stiff joints, the striding
 # generator, designs redrawn at each robot's episode end), started from that policy (both

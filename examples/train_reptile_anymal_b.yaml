@@ -1,4 +1,4 @@
-# The anymal_b meta-policy: Reptile over ANYmal B's thigh and shank scale on
+# The anymal_b meta-policy's first stage: Reptile over ANYmal B's thigh and shank scale on
 # flat ground, hills and steps, whose inner loop is exactly the scoring's adaptation
 # (K = U = 5 PPO updates of T = 50 steps on N = 300 robots, a fresh Adam at 5e-4), started
 # from the naive ANYmal B run at its model_210 and trained for about the samples that run

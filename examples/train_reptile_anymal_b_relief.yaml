@@ -1,6 +1,7 @@
-# Stage 1 of the ANYmal B policies for rough ground, the meta-policy: anymal_b fine-tuned
-# under the relief lift (34 outer updates, 12.75M samples), the recipe of the 2-D pair
-# (MODELS.md). The shipped weights are the mean of both stages' late checkpoints.
+# Stage 1 of the ANYmal B policies for rough ground, the meta-policy: the first Reptile
+# stage (train_reptile_anymal_b.yaml) fine-tuned under the relief lift (34 outer updates,
+# 12.75M samples), the recipe of the 2-D pair (MODELS.md). The shipped anymal_b is the
+# mean of both stages' late outer updates.
 #   legforge train examples/train_reptile_anymal_b_relief.yaml \
 #     --out ~/legforge-runs/reptile-anymal-b-relief/run
 robot:
@@ -26,5 +27,5 @@ training:
     - {type: flat}
     - {type: hills}
     - {type: steps}
-  init_policy: anymal_b
+  init_policy: ~/legforge-runs/reptile-anymal-b  # the first Reptile stage (anymal_b until 2026-12-22)
 seed: 0

@@ -1,6 +1,8 @@
 role: meta
-summary: The Reptile meta-policy over ANYmal B's thigh and shank scale on flat ground, hills and
-  steps (the Vitruvio comparison, examples/paper/anymal_b_*).
+summary: 'The Reptile meta-policy over ANYmal B''s thigh and shank scale on flat ground, hills and
+  steps (the Vitruvio comparison, examples/paper/anymal_b_*): the first Reptile stage fine-tuned in two
+  Reptile stages under the relief lift (feet that follow the ground, a swing that lifts with the relief),
+  the mean of both stages'' late outer updates.'
 twin: anymal_b-naive
 lineage:
 - file: examples/train_naive_2d.yaml
@@ -16,11 +18,39 @@ lineage:
 - file: examples/train_reptile_anymal_b.yaml
   command: legforge train examples/train_reptile_anymal_b.yaml --out ~/legforge-runs/reptile-anymal-b
   samples: 6000000
+- file: examples/train_reptile_anymal_b_relief.yaml
+  command: legforge train examples/train_reptile_anymal_b_relief.yaml --out ~/legforge-runs/reptile-anymal-b-relief/run
+  samples: 12750000
+- file: examples/train_reptile_anymal_b_relief_steps.yaml
+  command: legforge train examples/train_reptile_anymal_b_relief_steps.yaml --out ~/legforge-runs/reptile-anymal-b-relief-steps/run
+  samples: 12750000
+- command: legforge average ~/legforge-runs/reptile-anymal-b-relief/run/checkpoints/model_{17..34}.pt ~/legforge-runs/reptile-anymal-b-relief-steps/run/checkpoints/model_{17..34}.pt
+    --out core/policies/anymal_b.pt
 figures:
+- what: mid steps, nominal design, 800 episodes (two seed sets of 400), falls after adaptation
+  value: 18.2% (the first Reptile stage, shipped until 2026-12-22, 32.1%)
+  command: legforge evaluate --policy anymal_b --terrain steps:mid --episodes 400 --seed S --adapt 5 --json
 - what: flat ground, 3 x 3 grid, 2 seeds of 32 episodes, mean reward per step after adaptation
     against the naive twin's
   value: ahead by the mean at 9 of 9 (beyond the interval at 4), behind at none
   command: legforge compare examples/compare_anymal_b.yaml
-- what: mid hills, 3 x 3 grid, falls after adaptation per design
-  value: 3-23% (naive twin 9-36%)
+- what: flat ground, 3 x 3 grid, falls after adaptation per design
+  value: at most 1.6%
+  command: legforge compare examples/compare_anymal_b.yaml
+- what: mid steps, 3 x 3 grid, 2 seeds of 32 episodes, mean reward per step after adaptation
+    against the naive twin's
+  value: ahead by the mean at 7 of 9 (beyond the interval at 4), behind beyond it at none
+  command: legforge compare examples/compare_anymal_b.yaml --terrain steps:mid
+- what: mid hills, 3 x 3 grid, 2 seeds of 32 episodes, mean reward per step after adaptation
+    against the naive twin's
+  value: ahead by the mean at 9 of 9 (beyond the interval at 4), behind at none
   command: legforge compare examples/compare_anymal_b.yaml --terrain hills:mid
+- what: mid hills, 3 x 3 grid, falls after adaptation per design
+  value: 0-6.2%, 2.3% on average (the first Reptile stage 3-23%)
+  command: legforge compare examples/compare_anymal_b.yaml --terrain hills:mid
+- what: hard hills, nominal design, 100 episodes, falls after adaptation
+  value: 23% (the first Reptile stage 57%)
+  command: legforge evaluate --policy anymal_b --terrain hills:hard --episodes 100 --adapt 5 --json
+- what: hard steps, nominal design, 100 episodes, falls after adaptation
+  value: 89% (the first Reptile stage 98%)
+  command: legforge evaluate --policy anymal_b --terrain steps:hard --episodes 100 --adapt 5 --json

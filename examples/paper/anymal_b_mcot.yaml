@@ -21,6 +21,6 @@ evaluation:
     v_y_mps: [0.0, 0.0]
     w_z_rad_s: [0.0, 0.0]
 # the meta-policy: at equal samples it scores designs better than the naive one on flat
-# ground (MODELS.md, examples/compare_anymal_b.yaml)
+# ground, mid hills and mid steps (MODELS.md, examples/compare_anymal_b.yaml)
 policy: anymal_b
 seed: 0
