@@ -27,6 +27,9 @@ figures:
 - what: mid steps, 3 x 3 grid, 2 seeds of 32 episodes, falls after adaptation (mean / worst)
   value: 25.2% / 35.9%
   command: legforge compare examples/compare_anymal_b.yaml --terrain steps:mid
+- what: mid steps, nominal design, 400 episodes, falls after adaptation
+  value: 19.2% (anymal_b 19.0% on the same seed)
+  command: legforge evaluate --policy anymal_b-naive --terrain steps:mid --episodes 400 --adapt 5 --json
 - what: mid hills, 3 x 3 grid, 2 seeds of 32 episodes, falls after adaptation (mean / worst)
   value: 2.8% / 9.4%
   command: legforge compare examples/compare_anymal_b.yaml --terrain hills:mid
