@@ -22,14 +22,14 @@ lineage:
     --out core/policies/anymal_b-naive.pt
 figures:
 - what: flat ground, 3 x 3 grid, steady velocity error after adaptation (mean / worst)
-  value: 0.110 / 0.167 m/s
-  command: legforge compare examples/compare_anymal_b.yaml
-- what: mid steps, 3 x 3 grid, 2 seeds of 32 episodes, falls after adaptation (mean / worst)
-  value: 25.2% / 35.9%
-  command: legforge compare examples/compare_anymal_b.yaml --terrain steps:mid
+  value: 0.115 / 0.175 m/s (anymal_b 0.099 / 0.145)
+  command: legforge compare examples/compare_anymal_b.yaml --seeds 4
+- what: mid steps, 3 x 3 grid, 4 seeds of 32 episodes, falls after adaptation (mean / worst)
+  value: 25.7% / 36.7% (anymal_b 24.6% / 37.5%)
+  command: legforge compare examples/compare_anymal_b.yaml --terrain steps:mid --seeds 4
 - what: mid steps, nominal design, 400 episodes, falls after adaptation
   value: 19.2% (anymal_b 19.0% on the same seed)
   command: legforge evaluate --policy anymal_b-naive --terrain steps:mid --episodes 400 --adapt 5 --json
-- what: mid hills, 3 x 3 grid, 2 seeds of 32 episodes, falls after adaptation (mean / worst)
-  value: 2.8% / 9.4%
-  command: legforge compare examples/compare_anymal_b.yaml --terrain hills:mid
+- what: mid hills, 3 x 3 grid, 4 seeds of 32 episodes, falls after adaptation (mean / worst)
+  value: 3.5% / 7.0% (anymal_b 2.7% / 6.2%)
+  command: legforge compare examples/compare_anymal_b.yaml --terrain hills:mid --seeds 4

@@ -30,24 +30,24 @@ figures:
 - what: mid steps, nominal design, 800 episodes (two seed sets of 400), falls after adaptation
   value: 18.2% (the first Reptile stage, shipped until 2026-12-22, 32.1%)
   command: legforge evaluate --policy anymal_b --terrain steps:mid --episodes 400 --seed S --adapt 5 --json
-- what: flat ground, 3 x 3 grid, 2 seeds of 32 episodes, mean reward per step after adaptation
+- what: flat ground, 3 x 3 grid, 4 seeds of 32 episodes, mean reward per step after adaptation
+    against the naive twin's
+  value: ahead beyond the interval at 9 of 9
+  command: legforge compare examples/compare_anymal_b.yaml --seeds 4
+- what: flat ground, 3 x 3 grid, 4 seeds of 32 episodes, falls after adaptation per design
+  value: at most 2.3%, over 2% at 2 of 9 (its twin at most 5.5%)
+  command: legforge compare examples/compare_anymal_b.yaml --seeds 4
+- what: mid steps, 3 x 3 grid, 4 seeds of 32 episodes, mean reward per step after adaptation
     against the naive twin's
   value: ahead by the mean at 9 of 9 (beyond the interval at 4), behind at none
-  command: legforge compare examples/compare_anymal_b.yaml
-- what: flat ground, 3 x 3 grid, falls after adaptation per design
-  value: at most 1.6%
-  command: legforge compare examples/compare_anymal_b.yaml
-- what: mid steps, 3 x 3 grid, 2 seeds of 32 episodes, mean reward per step after adaptation
+  command: legforge compare examples/compare_anymal_b.yaml --terrain steps:mid --seeds 4
+- what: mid hills, 3 x 3 grid, 4 seeds of 32 episodes, mean reward per step after adaptation
     against the naive twin's
-  value: ahead by the mean at 7 of 9 (beyond the interval at 4), behind beyond it at none
-  command: legforge compare examples/compare_anymal_b.yaml --terrain steps:mid
-- what: mid hills, 3 x 3 grid, 2 seeds of 32 episodes, mean reward per step after adaptation
-    against the naive twin's
-  value: ahead by the mean at 9 of 9 (beyond the interval at 4), behind at none
-  command: legforge compare examples/compare_anymal_b.yaml --terrain hills:mid
-- what: mid hills, 3 x 3 grid, falls after adaptation per design
-  value: 0-6.2%, 2.3% on average (the first Reptile stage 3-23%)
-  command: legforge compare examples/compare_anymal_b.yaml --terrain hills:mid
+  value: ahead beyond the interval at 9 of 9
+  command: legforge compare examples/compare_anymal_b.yaml --terrain hills:mid --seeds 4
+- what: mid hills, 3 x 3 grid, 4 seeds of 32 episodes, falls after adaptation per design
+  value: 0.8-6.2%, 2.7% on average (the first Reptile stage 3-23% on 2 seeds)
+  command: legforge compare examples/compare_anymal_b.yaml --terrain hills:mid --seeds 4
 - what: hard hills, nominal design, 100 episodes, falls after adaptation
   value: 23% (the first Reptile stage 57%)
   command: legforge evaluate --policy anymal_b --terrain hills:hard --episodes 100 --adapt 5 --json
