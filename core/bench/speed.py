@@ -255,9 +255,8 @@ def _against_floor(m: dict, first: dict, floor_sim: float, candidates: int) -> N
     m["above_physics_floor"] = m["per_candidate_s"] / floor_sim
     m["above_floor"] = m["per_candidate_s"] / (floor_sim + m["per_candidate_split_s"]["update"])
     m["vs_first"] = first["per_candidate_s"] / m["per_candidate_s"]
-    m["update_vs_first"] = (
-        first["per_candidate_split_s"]["update"] / m["per_candidate_split_s"]["update"]
-    )
+    update = m["per_candidate_split_s"]["update"]  # zero where the protocol adapts nothing
+    m["update_vs_first"] = first["per_candidate_split_s"]["update"] / update if update else None
     m["full_run_h"] = candidates * m["per_candidate_s"] / 3600
     m["cost_change_vs_first"] = max(
         abs(c - c0) / max(abs(c0), 1e-12) for c, c0 in zip(m["costs"], first["costs"], strict=True)

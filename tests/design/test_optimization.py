@@ -277,6 +277,12 @@ def test_bench_optimize_and_train_commands(experiment):
     assert second["vs_first"] == pytest.approx(first["per_candidate_s"] / second["per_candidate_s"])
     # the same designs, updates equal to float rounding: costs equal or nearly
     assert second["cost_change_vs_first"] < 1e-3
+    # a protocol without adaptation (the quick search's) has no update time to compare
+    unadapted = experiment(adaptation={**TRAIN["adaptation"], "updates": 0})
+    r = run_cli("bench", "optimize", unadapted, "--population", "2", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["per_candidate_split_s"]["update"] == 0 and out["update_vs_first"] is None
     r = run_cli("bench", "optimize", path, "--updates", "both")
     assert r.returncode == 2 and "'both' is not one of batched, sequential, auto" in r.stderr
     r = run_cli("bench", "train", path, "--iterations", "1", "--repeats", "1", "--json")
