@@ -1,0 +1,25 @@
+#!/bin/bash
+# The paper matrix's remaining pieces, in the order REPRODUCTION.md ("The experiments so far")
+# names them. reproduce skips a finished job and resumes a killed one, so this script can be
+# run again and again until everything is done; run it from a worktree that does not change
+# under it, e.g.
+#   LEGFORGE=~/lf-venv/bin/legforge PAPER=~/lf-stable/examples/paper nohup lab/paper/next.sh &
+set -e
+L=${LEGFORGE:-legforge}
+P=${PAPER:-examples/paper}
+OUT=${OUT:-~/legforge-runs/paper}
+export OMP_WAIT_POLICY=PASSIVE
+maps() { $L reproduce "$P" --only "$1" --no-runs --out "$OUT"; }
+quick() { $L reproduce "$P" --only "$1" --quick --out "$OUT"; }
+maps 2d_C_v_steps_mid
+quick 2d_C_tau_flat
+quick 2d_C_p_flat
+for f in 2d_C_v_hills_hard 2d_C_tau_hills_hard 2d_C_p_hills_hard \
+  2d_C_v_steps_hard 2d_C_tau_steps_hard 2d_C_p_steps_hard; do
+  quick $f
+done
+maps 2d_C_v_hills_easy
+maps 2d_C_v_steps_easy
+maps anymal_b_torque
+quick '4d_*'
+quick 'anymal_b_*'
