@@ -175,9 +175,11 @@ def bench_optimize_cmd(
         return
     label = _variant_label
     for m in r["variants"] or []:
+        ratio = m["update_vs_first"]  # None where the protocol adapts nothing
+        update = f"PPO update {ratio:.2f}x" if ratio is not None else "no PPO update"
         console.print(
-            f"{label(m)}: {m['vs_first']:.2f}x the first per candidate, PPO "
-            f"update {m['update_vs_first']:.2f}x; costs within {m['cost_change_vs_first']:.1e}",
+            f"{label(m)}: {m['vs_first']:.2f}x the first per candidate, "
+            f"{update}; costs within {m['cost_change_vs_first']:.1e}",
             highlight=False,
         )
     s, f = r["per_candidate_split_s"], r["floor_per_candidate_s"]

@@ -283,6 +283,12 @@ def test_bench_optimize_and_train_commands(experiment):
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
     assert out["per_candidate_split_s"]["update"] == 0 and out["update_vs_first"] is None
+    r = run_cli(
+        "bench", "optimize", unadapted, "--population", "2", "--updates", "sequential,batched",
+        "--precisions", "fp32",
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert "no PPO update" in r.stdout
     r = run_cli("bench", "optimize", path, "--updates", "both")
     assert r.returncode == 2 and "'both' is not one of batched, sequential, auto" in r.stderr
     r = run_cli("bench", "train", path, "--iterations", "1", "--repeats", "1", "--json")
