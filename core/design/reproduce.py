@@ -195,6 +195,12 @@ class JobClock:
         return wall
 
 
+def job_wall(folder: RunFolder, before: float | None = None) -> float | None:
+    """The job's wall time as its folder keeps it (``wall.json``, which travels with the
+    folder when it is copied elsewhere); ``before`` where the folder has none."""
+    return (folder.read_json("wall.json", derived=True) or {}).get("wall_s", before)
+
+
 def mean_map(out: Path, key: str) -> Path | None:
     """The terrain's map averaged over every seed the folder holds, in
     ``maps/<terrain>-mean/costmap.json`` (remade from the seeds' maps each time; ``seeds``
@@ -237,7 +243,7 @@ def listing(jobs: list[Job], out: Path, grid: int = 9) -> list[dict]:
             # whole lines only, the file untouched: the job may be running
             "recorded": lines.read_text().count("\n") if lines.exists() else 0,
             "planned": planned,
-            "wall_s": (folder.read_json("wall.json", derived=True) or {}).get("wall_s"),
+            "wall_s": job_wall(folder),
             "checks": _checks(job, folder),
         })  # fmt: skip
     return listed
@@ -281,7 +287,7 @@ def collect(jobs: list[Job], out: Path, walls: dict) -> dict:
                 "improvement_percent": summary.get("improvement_percent"),
                 "verdict": (summary.get("verdict") or {}).get("improvement_percent"),
                 "verified": None if verify is None else verify["established"],
-                "wall_s": walls.get(job.name),
+                "wall_s": job_wall(folder, walls.get(job.name)),
             }
     return {
         "maps": {key: specialised(map_optima(data), folders[key]) for key, data in maps.items()},

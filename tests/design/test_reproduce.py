@@ -60,6 +60,9 @@ def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy,
     assert (run / "summary.json").exists()
     walls = json.loads((out / "reproduce.json").read_text())["wall_s"]
     assert walls["2d_C_tau_flat"] > first  # both pieces' time
+    run_v = json.loads((out / "reproduce.json").read_text())["runs"]["2d_C_v_flat"]
+    saved = json.loads((out / "runs" / "2d_C_v_flat" / "wall.json").read_text())["wall_s"]
+    assert run_v["wall_s"] == saved  # its folder's time, though reproduce.json had lost it
     r = run_cli(*args, "--unadapted", "--no-runs")  # the maps again without adaptation
     assert r.returncode == 0, r.stderr
     rho = json.loads((out / "reproduce.json").read_text())["adaptation"]["custom_quadruped-flat"]
