@@ -45,6 +45,13 @@ def _print_summary(summary: dict, run_dir: Path) -> None:
         f"{summary['evaluations']} evaluations; results and plots in {run_dir}",
         highlight=False,
     )
+    for edge in summary.get("at_bounds", []):
+        side = "lower" if edge["bound"] == "low" else "upper"
+        console.print(
+            f"{edge['name']} is at its {side} bound ({edge['value']:g}): the cost may fall "
+            f"further beyond it; to look, widen its `{edge['key']}` in the file's robot.design",
+            highlight=False,
+        )
     _print_verdict(summary)
     for c in summary.get("constraints", []):
         unit = f" {c['unit']}" if c["unit"] else ""

@@ -327,6 +327,22 @@ def infeasible_record(exp: Experiment, design, margins: dict, constraints) -> di
     }
 
 
+BOUND_SHARE = 0.01
+"""A coordinate within this share of its range from a bound is on the box's edge."""
+
+
+def at_bounds(exp: Experiment, design) -> list[dict]:
+    """The coordinates of ``design`` on the edge of the box: there the cost may still fall
+    beyond the box, which the search could not look at."""
+    edges = []
+    for d, name, x in zip(exp.robot.design, exp.design_names, design, strict=True):
+        for bound, value in (("low", d.low), ("high", d.high)):
+            if abs(x - value) <= BOUND_SHARE * (d.high - d.low):
+                key = "choices" if d.choices else bound  # what widens the box there
+                edges.append({"name": name, "bound": bound, "value": value, "key": key})
+    return edges
+
+
 def _summary(exp: Experiment, folder, executor, history, policy, constraints=None) -> dict:
     nominal = folder.read_json("nominal.json", derived=True)
     nominal_design = [d.nominal for d in exp.robot.design]
@@ -364,6 +380,7 @@ def _summary(exp: Experiment, folder, executor, history, policy, constraints=Non
             "seed": exp.seed,
         },
     }
+    summary["at_bounds"] = at_bounds(exp, best["design"])
     if constraints:
         summary["constraints"] = constraints.binding(best["design"])
         summary["nominal_feasible"] = constraints.feasible(nominal_design)

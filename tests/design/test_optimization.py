@@ -8,7 +8,7 @@ import yaml
 from legforge.api.errors import PluginError
 from legforge.api.registry import get_registry
 from legforge.config.loader import load_experiment
-from legforge.design.optimization import _evaluator
+from legforge.design.optimization import _evaluator, at_bounds
 from legforge.plugins import objectives as obj
 
 from ..conftest import TRAIN, run_cli
@@ -166,6 +166,31 @@ def test_optimize_records_every_evaluation_and_summarises(experiment, tmp_path):
     r = run_cli("render", "--run", out, "--out", gif, "--seconds", "0.3")
     assert r.returncode == 0, r.stderr
     assert imageio.mimread(gif)[0].shape[:2] == (352, 960)  # nominal | best, 480 x 352 each
+
+
+def test_a_best_design_on_the_box_edge_is_named(experiment, tmp_path):
+    """A coordinate at a bound may be cut short by the box: the summary and the run say so."""
+    thigh = {"type": "thigh_length_scale", "low": 0.9, "high": 1.0, "nominal": 1.0}
+    robot = {**TRAIN["robot"], "design": [thigh, {"type": "shank_length_scale"}]}
+    exp = load_experiment(experiment(robot=robot))
+    assert at_bounds(exp, [0.9005, 1.0]) == [
+        {"name": "thigh_length_scale", "bound": "low", "value": 0.9, "key": "low"}
+    ]
+    assert at_bounds(exp, [0.95, 1.0]) == []
+    assert [e["bound"] for e in at_bounds(exp, [1.0, 1.4])] == ["high", "high"]
+    gears = {"type": "knee_gear_ratio", "choices": [6.0, 8.0, 10.0]}
+    cat = load_experiment(experiment(robot={**TRAIN["robot"], "design": [thigh, gears]}))
+    assert at_bounds(cat, [0.95, 10.0]) == [
+        {"name": "knee_gear_ratio", "bound": "high", "value": 10.0, "key": "choices"}
+    ]
+    out = tmp_path / "edge"
+    r = run_cli("run", experiment(robot=robot), "--out", out)
+    assert r.returncode == 0, r.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    best = [summary["best_design"][n] for n in summary["names"]]
+    assert summary["at_bounds"] == at_bounds(exp, best) != []
+    for edge in summary["at_bounds"]:
+        assert f"{edge['name']} is at its" in r.stdout
 
 
 def test_truncated_last_line_is_dropped_and_re_evaluated(experiment, tmp_path):
