@@ -11,6 +11,10 @@ OUT=${OUT:-~/legforge-runs/paper}
 export OMP_WAIT_POLICY=PASSIVE
 maps() { $L reproduce "$P" --only "$1" --no-runs --out "$OUT"; }
 quick() { $L reproduce "$P" --only "$1" --quick --out "$OUT"; }
+# 4-D and ANYmal B at a stated smaller budget, 15 generations of 35: the 4-D flat C_tau
+# search at the paper's 30 stood within 1.7% of its final best from its 4th generation
+# (REPRODUCTION.md), inside its verdict's interval; the verdict checks every answer.
+small() { $L reproduce "$P" --only "$1" --quick --budget 15x35 --out "$OUT"; }
 maps 2d_C_v_steps_mid
 quick 2d_C_tau_flat
 quick 2d_C_p_flat
@@ -21,5 +25,5 @@ done
 maps 2d_C_v_hills_easy
 maps 2d_C_v_steps_easy
 maps anymal_b_torque
-quick '4d_*'
-quick 'anymal_b_*'
+small '4d_*'
+small 'anymal_b_*'
