@@ -69,15 +69,22 @@ def reproduce(
 
 def _state(job: dict) -> str:
     """done (its time), part-way (how far, its time) or to run."""
-    w = job["wall_s"]
-    wall = None if not w else f"{w / 60:.0f} min" if w >= 60 else f"{w:.0f} s"
+    wall = _minutes(job["wall_s"])
     if job["done"]:
         return (f"done ({wall})" if wall else "done") + _checked(job)
     if job["recorded"]:
         what = "cells" if job["kind"] == "map" else "evaluations"
         so_far = f", {wall}" if wall else ""
-        return f"part-way ({job['recorded']} of {job['planned']} {what}{so_far})"
+        left = _minutes(job["left_s"])
+        to_go = f"; about {left} of {what} to go at the recent pace" if left else ""
+        return f"part-way ({job['recorded']} of {job['planned']} {what}{so_far}{to_go})"
     return "to run"
+
+
+def _minutes(seconds: float | None) -> str | None:
+    if not seconds:
+        return None
+    return f"{seconds / 60:.0f} min" if seconds >= 60 else f"{seconds:.0f} s"
 
 
 def _checked(job: dict) -> str:

@@ -18,6 +18,7 @@ written after every job.
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -227,26 +228,42 @@ def mean_map(out: Path, key: str) -> Path | None:
 
 def listing(jobs: list[Job], out: Path, grid: int = 9) -> list[dict]:
     """Each job, whether it is done, how much of it is recorded (evaluations or cells, of
-    how many) and its wall time so far."""
+    how many), its wall time so far and, part-way, about how long its remaining
+    evaluations or cells take at the recent ones' pace (``left_s``)."""
     listed = []
     for job in jobs:
         folder = RunFolder(job.folder(out))
         if job.kind == "map":
-            lines, planned = folder.cells, grid * grid
+            lines, planned, recent = folder.cells, grid * grid, grid  # recent: a row
         else:
-            lines = folder.evaluations
-            planned = job.exp.optimizer.generations * job.exp.optimizer.population
+            lines, recent = folder.evaluations, job.exp.optimizer.population  # a generation
+            planned = job.exp.optimizer.generations * recent
+        # whole lines only, the file untouched: the job may be running
+        records = lines.read_text().splitlines(keepends=True) if lines.exists() else []
+        records = [line for line in records if line.endswith("\n")]
+        done = job.done(out)
         listed.append({
             "kind": job.kind,
             "name": job.name,
-            "done": job.done(out),
-            # whole lines only, the file untouched: the job may be running
-            "recorded": lines.read_text().count("\n") if lines.exists() else 0,
+            "done": done,
+            "recorded": len(records),
             "planned": planned,
             "wall_s": job_wall(folder),
+            "left_s": None if done else time_left(records, planned, recent),
             "checks": _checks(job, folder),
         })  # fmt: skip
     return listed
+
+
+def time_left(records: list[str], planned: int, recent: int) -> float | None:
+    """The time the ``planned - len(records)`` evaluations or cells still to do take at the
+    median pace of the last ``recent`` recorded (their own ``wall_s``: a pause between
+    pieces does not count), or None before any is recorded."""
+    walls = [json.loads(line).get("wall_s") for line in records[-recent:]]
+    walls = [w for w in walls if w is not None]
+    if not walls:
+        return None
+    return max(planned - len(records), 0) * float(np.median(walls))
 
 
 def _checks(job: Job, folder: RunFolder) -> list[dict]:

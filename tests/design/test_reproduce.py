@@ -6,6 +6,7 @@ import json
 import numpy as np
 import yaml
 
+from legforge.cli.reproduce import _state
 from legforge.design.reproduce import _checked, listing, map_optima, plan, specialised
 from legforge.design.verdict import pair_file
 from legforge.runs.folder import RunFolder
@@ -143,3 +144,26 @@ def test_the_list_says_what_verify_found_for_each_finished_job(tmp_path):
     assert listed[run.name] == [
         {"file": "verify.json", **check, "established": False, "settled": None}
     ]
+
+
+def test_the_list_says_how_long_a_part_way_job_has_to_go(tmp_path):
+    (tmp_path / "2d_C_v_flat.yaml").write_text(
+        yaml.safe_dump({**TRAIN, "objective": {"type": "C_v"}})  # 3 generations of 3
+    )
+    out = tmp_path / "out"
+    (run,) = plan(tmp_path, maps=False)
+    folder = run.folder(out)
+    folder.mkdir(parents=True)
+    walls = [50.0, 2.0, 3.0, 4.0]  # the first generation's slow start is not the pace
+    lines = [json.dumps({"index": i, "cost": 1.0, "wall_s": w}) + "\n" for i, w in enumerate(walls)]
+    (folder / "evaluations.jsonl").write_text("".join(lines) + '{"index": 4, "co')  # mid-write
+    (job,) = listing([run], out)
+    assert job["recorded"] == 4 and job["planned"] == 9
+    assert job["left_s"] == 5 * 3.0  # 5 to go at the median of the last generation's 3
+    assert _state(job) == (
+        "part-way (4 of 9 evaluations; about 15 s of evaluations to go at the recent pace)"
+    )
+    (folder / "summary.json").write_text("{}")
+    assert listing([run], out)[0]["left_s"] is None  # done: nothing to go
+    (empty,) = listing([run], tmp_path / "elsewhere")
+    assert empty["recorded"] == 0 and empty["left_s"] is None
