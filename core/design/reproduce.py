@@ -259,11 +259,19 @@ def time_left(records: list[str], planned: int, recent: int) -> float | None:
     """The time the ``planned - len(records)`` evaluations or cells still to do take at the
     median pace of the last ``recent`` recorded (their own ``wall_s``: a pause between
     pieces does not count), or None before any is recorded."""
-    walls = [json.loads(line).get("wall_s") for line in records[-recent:]]
+    walls = [_wall(line) for line in records[-recent:]]
     walls = [w for w in walls if w is not None]
     if not walls:
         return None
     return max(planned - len(records), 0) * float(np.median(walls))
+
+
+def _wall(line: str) -> float | None:
+    """A record's own ``wall_s``; None for a damaged line (the run's resume reports it)."""
+    try:
+        return json.loads(line).get("wall_s")
+    except (json.JSONDecodeError, AttributeError):
+        return None
 
 
 def _checks(job: Job, folder: RunFolder) -> list[dict]:

@@ -156,12 +156,14 @@ def test_the_list_says_how_long_a_part_way_job_has_to_go(tmp_path):
     folder.mkdir(parents=True)
     walls = [50.0, 2.0, 3.0, 4.0]  # the first generation's slow start is not the pace
     lines = [json.dumps({"index": i, "cost": 1.0, "wall_s": w}) + "\n" for i, w in enumerate(walls)]
+    damaged = "\x00\x00 not json\n"  # a damaged line is not a pace (resume reports it)
+    lines = [damaged, *lines]
     (folder / "evaluations.jsonl").write_text("".join(lines) + '{"index": 4, "co')  # mid-write
     (job,) = listing([run], out)
-    assert job["recorded"] == 4 and job["planned"] == 9
-    assert job["left_s"] == 5 * 3.0  # 5 to go at the median of the last generation's 3
+    assert job["recorded"] == 5 and job["planned"] == 9
+    assert job["left_s"] == 4 * 3.0  # 4 to go at the median of the last generation's 3
     assert _state(job) == (
-        "part-way (4 of 9 evaluations; about 15 s of evaluations to go at the recent pace)"
+        "part-way (5 of 9 evaluations; about 12 s of evaluations to go at the recent pace)"
     )
     (folder / "summary.json").write_text("{}")
     assert listing([run], out)[0]["left_s"] is None  # done: nothing to go
