@@ -184,9 +184,9 @@ def _loop(
             recorded[(g, i)].update({"generation": g, "index": i, **entry})
             folder.append_evaluation(recorded[(g, i)])
             todo.remove(i)
+        todo = _repeats(folder, recorded, g, designs, todo, entry)
         if todo:
             # tasks of a simulation batch each; each result is recorded as it arrives
-
             def record(k, res, g=g, first_new=first_new, todo=todo, margins=margins, entry=entry):
                 i = todo[k]
                 fit = {"feasible": True, "margins": margins[i]} if constraints else {}
@@ -262,6 +262,29 @@ def _to_evaluate(folder, recorded: dict, g: int, designs: list) -> list[int]:
                 f"optimiser or its version changed?). Start a new run."
             )
     return todo
+
+
+def _repeats(folder, recorded: dict, g: int, designs: list, todo: list[int], entry: dict):
+    """The candidates of ``todo`` still to simulate. One whose design the run has scored
+    in an earlier generation (a proposal clipped onto a corner of the box, say) is
+    recorded with that score, no time of its own, and ``repeat_of`` naming the first:
+    every candidate is scored on the run's seed and alone in its batch's models, so its
+    cost would be the same to the digit."""
+    scored = {}
+    for r in recorded.values():
+        if r.get("feasible", True) and "repeat_of" not in r and r["generation"] < g:
+            scored.setdefault(tuple(map(float, r["design"])), r)
+    left = []
+    for i in todo:
+        first = scored.get(tuple(map(float, designs[i])))
+        if first is None:
+            left.append(i)
+            continue
+        copied = {k: v for k, v in first.items() if k != "timing_s"}
+        where = {"generation": g, "index": i, **entry, "wall_s": 0.0}
+        recorded[(g, i)] = {**copied, **where, "repeat_of": [first["generation"], first["index"]]}
+        folder.append_evaluation(recorded[(g, i)])
+    return left
 
 
 def _tell(optimizer, designs: list, generation: list[dict], names: list[str]) -> None:

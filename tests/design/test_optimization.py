@@ -193,6 +193,27 @@ def test_a_best_design_on_the_box_edge_is_named(experiment, tmp_path):
         assert f"{edge['name']} is at its" in r.stdout
 
 
+def test_a_design_scored_before_is_not_simulated_again(experiment, tmp_path):
+    """Proposals far outside the box clip onto its corners: a corner scored in an earlier
+    generation is recorded with that score, which a fresh evaluation repeats to the digit."""
+    optimizer = {**TRAIN["optimizer"], "sigma": 20.0}
+    path = experiment(optimizer=optimizer)
+    out = tmp_path / "corners"
+    r = run_cli("optimize", path, "--out", out)
+    assert r.returncode == 0, r.stderr
+    lines = [json.loads(line) for line in (out / "evaluations.jsonl").read_text().splitlines()]
+    repeats = [x for x in lines if "repeat_of" in x]
+    assert len(lines) == 9 and repeats
+    first = {(x["generation"], x["index"]): x for x in lines}
+    evaluator, _ = _evaluator(load_experiment(path), None)
+    for x in repeats:
+        g, i = x["repeat_of"]
+        assert g < x["generation"] and "repeat_of" not in first[(g, i)]
+        assert x["design"] == first[(g, i)]["design"] and x["wall_s"] == 0.0
+        again = evaluator.evaluate([np.array(x["design"])], seed=TRAIN["seed"])[0]
+        assert x["cost"] == first[(g, i)]["cost"] == again["cost"]
+
+
 def test_truncated_last_line_is_dropped_and_re_evaluated(experiment, tmp_path):
     path = experiment()
     out = tmp_path / "run"
