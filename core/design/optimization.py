@@ -268,8 +268,8 @@ def _repeats(folder, recorded: dict, g: int, designs: list, todo: list[int], ent
     """The candidates of ``todo`` still to simulate. One whose design the run has scored
     in an earlier generation (a proposal clipped onto a corner of the box, say) is
     recorded with that score, no time of its own, and ``repeat_of`` naming the first:
-    every candidate is scored on the run's seed and alone in its batch's models, so its
-    cost would be the same to the digit."""
+    every candidate is scored on the run's seed and its cost does not depend on its
+    batch, so simulating it again would give the same cost to the digit."""
     scored = {}
     for r in recorded.values():
         if r.get("feasible", True) and "repeat_of" not in r and r["generation"] < g:
