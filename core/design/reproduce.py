@@ -310,7 +310,7 @@ def collect(jobs: list[Job], out: Path, walls: dict) -> dict:
                 "objective": summary["objective"],
                 "best_design": summary.get("best_design"),
                 "improvement_percent": summary.get("improvement_percent"),
-                "verdict": (summary.get("verdict") or {}).get("improvement_percent"),
+                "verdict": _verdict(summary.get("verdict")),
                 "verified": None if verify is None else verify["established"],
                 "wall_s": job_wall(folder, walls.get(job.name)),
             }
@@ -407,6 +407,22 @@ def _checked(v: dict | None) -> str:
     return f"{_pct(v['improvement_percent'])}, {said} ({v['seeds']} fresh seeds){unsettled}"
 
 
+def _verdict(v: dict | None) -> dict | None:
+    """A run's verdict as the table needs it: improvement, whether established, seeds."""
+    if not v:
+        return None
+    said = {k: v.get(k) for k in ("improvement_percent", "established")}
+    return said | {"seeds": len(v.get("seeds") or [])}
+
+
+def _said(v: dict | None) -> str:
+    """A verdict on fresh seeds, as the table says it."""
+    if not v:
+        return "-"
+    said = {True: ", established", False: ", not established"}.get(v.get("established"), "")
+    return f"{_pct(v['improvement_percent'])}{said} ({v['seeds']} fresh seeds)"
+
+
 def table(result: dict) -> str:
     """reproduce.md: the maps' optima per terrain, then one row per experiment."""
     lines = [
@@ -441,6 +457,6 @@ def table(result: dict) -> str:
         imp = r["improvement_percent"]
         lines.append(
             f"| {name} | ({best}) | {'-' if imp is None else f'{imp:.1f}%'} | "
-            f"{_pct(r['verdict'])} | {verified} | {wall} |"
+            f"{_said(r['verdict'])} | {verified} | {wall} |"
         )
     return "\n".join(lines) + "\n"

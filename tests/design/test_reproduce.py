@@ -7,7 +7,15 @@ import numpy as np
 import yaml
 
 from legforge.cli.reproduce import _state
-from legforge.design.reproduce import _checked, listing, map_optima, plan, specialised
+from legforge.design.reproduce import (
+    _checked,
+    _verdict,
+    listing,
+    map_optima,
+    plan,
+    specialised,
+    table,
+)
 from legforge.design.verdict import pair_file
 from legforge.runs.folder import RunFolder
 
@@ -123,6 +131,29 @@ def test_a_map_optimum_carries_its_specialised_policy_check(tmp_path):
     assert _checked(out["C_v"]["verified"]) == "20.8% [19.6, 22.1], established (8 fresh seeds)"
     flipped = {**out["C_v"]["verified"], "settled": False}
     assert _checked(flipped).endswith("not settled (it changed from the fine-tunes' halfway)")
+
+
+def test_the_run_table_says_whether_the_verdict_is_established():
+    """A verdict's interval across zero reads "not established" in the words, not only in
+    the numbers."""
+    verdict = {
+        "improvement_percent": {"mean": 2.915, "low": -1.648, "high": 7.479},
+        "established": False,
+        "seeds": list(range(100, 108)),
+        "best_costs": [1.0] * 8,
+    }
+    run = {"best_design": {"thigh": 0.91, "shank": 1.022}, "improvement_percent": 14.0, "wall_s": 0}
+    runs = {"2d_C_v_steps_hard": run | {"verdict": _verdict(verdict), "verified": None}}
+    runs["no_verdict"] = run | {"verdict": _verdict(None), "verified": None}
+    md = table({"maps": {}, "runs": runs})
+    row = next(line for line in md.splitlines() if line.startswith("| 2d_C_v_steps_hard |"))
+    assert "| 2.9% [-1.6, 7.5], not established (8 fresh seeds) |" in row
+    assert "| (0.910, 1.022) | 14.0% |" in row
+    said = {**verdict, "established": True, "improvement_percent": {"mean": 9.0, "low": 4.0}}
+    said["improvement_percent"]["high"] = 14.0
+    runs["2d_C_v_steps_hard"]["verdict"] = _verdict(said)
+    assert "| 9.0% [4.0, 14.0], established (8 fresh seeds) |" in table({"maps": {}, "runs": runs})
+    assert "| no_verdict | (0.910, 1.022) | 14.0% | - |" in table({"maps": {}, "runs": runs})
 
 
 def test_the_list_says_what_verify_found_for_each_finished_job(tmp_path):
