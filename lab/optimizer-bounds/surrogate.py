@@ -5,9 +5,10 @@ sees, at the map's 81 cells), interpolated bilinearly, plus a fixed per-design n
 the size by which the search's own evaluations scatter about that interpolation. The
 truth a result is judged by is the mean map of the two adapted seeds. Two boundary
 handlings: ``clip`` (a proposal outside the box is scored at its clipped design and told
-that cost, as legforge's CMA-ES did) and ``penalty`` (told that cost plus |cost| times the
+that cost, as legforge's CMA-ES does) and ``penalty`` (told that cost plus |cost| times the
 squared distance outside the box, in half-widths). Prints, per handling and over seeds,
-pycma's restarts, the evaluations on the corner, and the truth at the recommended design.
+pycma's restarts, the evaluations on an edge of the box, the distinct designs simulated
+(a repeat is not simulated again) and the truth at the recommended design.
 
     python lab/optimizer-bounds/surrogate.py ~/legforge-runs/paper 10
     python lab/optimizer-bounds/surrogate.py ~/legforge-runs/paper 10 2d_C_tau_flat-quick \
@@ -68,20 +69,20 @@ def run(seed: int, handling: str, surrogate, truth, scale: float) -> dict:
         choices=[None, None],
         violation=None,
     )
-    es, restarts, corner, seen = None, 0, 0, set()
+    es, restarts, edge, seen = None, 0, 0, set()
     for _ in range(30):
         designs = opt.ask()
         if es is not None and opt._opt._es is not es:
             restarts += 1
         es = opt._opt._es
         costs = [float(surrogate(d)[0]) + noise(d, scale) for d in designs]
-        corner += sum(bool(np.any(np.isclose(d, 0.6) | np.isclose(d, 1.4))) for d in designs)
+        edge += sum(bool(np.any(np.isclose(d, 0.6) | np.isclose(d, 1.4))) for d in designs)
         seen |= {tuple(np.round(d, 9)) for d in designs}
         opt.tell(designs, costs)
     design = opt.recommend()
     return {
         "restarts": restarts,
-        "corner": corner,
+        "edge": edge,
         "unique": len(seen),
         "truth": float(truth(design)[0]),
         "design": design.round(3).tolist(),
@@ -102,7 +103,7 @@ def main(out: str, seeds: int, run_name: str, seen: str, mean: str, objective: s
         t = np.array([r["truth"] for r in rs])
         print(
             f"{handling}: restarts {[r['restarts'] for r in rs]}, evaluations on an edge "
-            f"{[r['corner'] for r in rs]}, designs simulated (not repeats) "
+            f"{[r['edge'] for r in rs]}, designs simulated (not repeats) "
             f"{[r['unique'] for r in rs]}, truth at the recommendation median "
             f"{np.median(t):,.0f} (min {t.min():,.0f}, max {t.max():,.0f}); designs "
             f"{[r['design'] for r in rs]}"
