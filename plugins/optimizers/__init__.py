@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import abc
 import itertools
+import logging
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -36,6 +37,8 @@ def _nevergrad():
 
     return nevergrad
 
+
+_log = logging.getLogger("legforge.optimizers")
 
 RESAMPLES = 50  # proposals drawn per slot, at most, before an infeasible one is handed out
 REPAIR_STEPS = 20  # bisection steps of a repair: to 1e-6 of the segment
@@ -189,6 +192,24 @@ class CMAES(_Nevergrad):
         )
         budget = self.config.generations * self.config.population
         return family(param, budget=budget, num_workers=self.config.population)
+
+    def tell(self, designs, costs):
+        super().tell(designs, costs)
+        self._told = getattr(self, "_told", 0) + 1
+        # nevergrad builds a new pycma instance, at the nominal design with the initial
+        # step, once its stop() is true: say so. stop() tests once per iteration, so
+        # asking here changes nothing the search does.
+        es = getattr(self._opt, "_es", None)
+        stopped = dict(es.stop()) if hasattr(es, "stop") else {}
+        if stopped:
+            _log.warning(
+                "CMA-ES stopped after generation %d (pycma: %s) and starts again from the "
+                "nominal design with the initial step. Flat fitness most often means that "
+                "most of a generation was clipped onto one corner of the design box; if the "
+                "best design lies on that corner, widen robot.design there.",
+                self._told - 1,
+                ", ".join(stopped),
+            )
 
 
 class NevergradConfig(OptimizerConfig):

@@ -101,6 +101,24 @@ def test_cmaes_starts_at_the_nominal_design_with_the_set_step():
     np.testing.assert_allclose(designs.std(axis=0), 0.25 * 0.4, rtol=0.15)
 
 
+def test_a_cmaes_restart_is_said(caplog):
+    """Proposals beyond a corner are clipped onto it and cost the same: pycma stops on flat
+    fitness and nevergrad starts it again from the nominal design, which the log says."""
+    opt = make_opt("cmaes", population=8, generations=12, sigma=0.5)
+    restarted, es = [], None
+    with caplog.at_level("WARNING", logger="legforge.optimizers"):
+        for generation in range(12):
+            designs = opt.ask()
+            if es is not None and opt._opt._es is not es:  # nevergrad's pycma instance
+                restarted.append(generation)
+            es = opt._opt._es
+            opt.tell(designs, [float(np.sum((d - [0.3, 1.7]) ** 2)) for d in designs])
+    said = [r.getMessage() for r in caplog.records if "CMA-ES stopped" in r.getMessage()]
+    assert restarted and len(said) == len(restarted)
+    assert said[0].startswith(f"CMA-ES stopped after generation {restarted[0] - 1} (pycma: ")
+    assert "tolflatfitness" in said[0] and "widen robot.design" in said[0]
+
+
 def test_a_pickled_optimizer_carries_on():
     import pickle
 
