@@ -408,19 +408,12 @@ def _checked(v: dict | None) -> str:
 
 
 def _verdict(v: dict | None) -> dict | None:
-    """A run's verdict as the table needs it: improvement, whether established, seeds."""
+    """A run's verdict as the table says it (``_checked``): improvement, whether
+    established, seeds."""
     if not v:
         return None
     said = {k: v.get(k) for k in ("improvement_percent", "established")}
     return said | {"seeds": len(v.get("seeds") or [])}
-
-
-def _said(v: dict | None) -> str:
-    """A verdict on fresh seeds, as the table says it."""
-    if not v:
-        return "-"
-    said = {True: ", established", False: ", not established"}.get(v.get("established"), "")
-    return f"{_pct(v['improvement_percent'])}{said} ({v['seeds']} fresh seeds)"
 
 
 def table(result: dict) -> str:
@@ -457,6 +450,6 @@ def table(result: dict) -> str:
         imp = r["improvement_percent"]
         lines.append(
             f"| {name} | ({best}) | {'-' if imp is None else f'{imp:.1f}%'} | "
-            f"{_said(r['verdict'])} | {verified} | {wall} |"
+            f"{_checked(r['verdict']) if r['verdict'] else '-'} | {verified} | {wall} |"
         )
     return "\n".join(lines) + "\n"
