@@ -88,6 +88,10 @@ class Optimizer(Plugin):
     repair). A proposal that is still infeasible is not simulated: legforge tells it back
     with ``INFEASIBLE_COST * (1 + violation)``. ``violation`` is not pickled with the
     optimiser.
+
+    ``restarts`` lists where the optimiser began its search again, one
+    ``{"generation": g, "why": [...]}`` each (``g`` the first generation of the new search);
+    legforge keeps it in the run's summary.json and says it after the run.
     """
 
     Config: ClassVar[type[PluginConfig]] = OptimizerConfig
@@ -112,6 +116,7 @@ class Optimizer(Plugin):
         self.nominal = np.asarray(nominal, dtype=float)
         self.seed = seed
         self.choices = list(choices) if choices is not None else [None] * len(self.low)
+        self.restarts: list[dict] = []
 
     def __getstate__(self) -> dict:
         state = super().__getstate__()

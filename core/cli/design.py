@@ -52,6 +52,13 @@ def _print_summary(summary: dict, run_dir: Path) -> None:
             f"further beyond it; to look, widen its `{edge['key']}` in the file's robot.design",
             highlight=False,
         )
+    if summary.get("restarts"):
+        said = ", ".join(f"{r['generation']} ({', '.join(r['why'])})" for r in summary["restarts"])
+        console.print(
+            f"the optimiser began its search again before generation {said}; the run's "
+            "legforge.log says why",
+            highlight=False,
+        )
     _print_verdict(summary)
     for c in summary.get("constraints", []):
         unit = f" {c['unit']}" if c["unit"] else ""

@@ -215,6 +215,7 @@ def _loop(
                 )
             )
     summary = _summary(exp, folder, executor, history, pol, constraints)
+    summary["restarts"] = optimizer.restarts  # a resume replays them too
     if exp.evaluation.verify_seeds:
         summary["verdict"] = _verdict(exp, folder, (executor, setup), summary, history)
     folder.write_json("summary.json", summary)

@@ -15,25 +15,21 @@ from legforge.design.optimization import make_optimizer
 from legforge.workflows import load_experiment
 
 
-def restarts(folder: str) -> list[tuple[int, dict]]:
+def restarts(folder: str) -> list[tuple[int, list[str]]]:
     """(generation, pycma's stop conditions) for each restart of the run's CMA-ES."""
     opt = make_optimizer(load_experiment(f"{folder}/config.yaml"))
     generations = collections.defaultdict(list)
     for line in open(f"{folder}/evaluations.jsonl"):
         record = json.loads(line)
         generations[record["generation"]].append(record)
-    found, stopped = [], None
     for g in sorted(generations):
         designs = opt.ask()
-        if stopped is not None:
-            found.append((g, stopped))
         recorded = sorted(generations[g], key=lambda r: r["index"])
         if len(recorded) < len(designs):  # a generation the run had not finished
             break
         assert all(np.allclose(d, r["design"]) for d, r in zip(designs, recorded, strict=True))
         opt.tell(designs, [r["cost"] for r in recorded])
-        stopped = dict(opt._opt._es.stop()) or None  # nevergrad's pycma instance
-    return found
+    return [(r["generation"], r["why"]) for r in opt.restarts]  # legforge's CMA-ES says them
 
 
 if __name__ == "__main__":

@@ -202,6 +202,7 @@ class CMAES(_Nevergrad):
         es = getattr(self._opt, "_es", None)
         stopped = dict(es.stop()) if hasattr(es, "stop") else {}
         if stopped and self._told < self.config.generations:  # another generation follows
+            self.restarts.append({"generation": self._told, "why": sorted(stopped)})
             _log.warning(
                 "CMA-ES stopped after generation %d (pycma: %s) and starts again from the "
                 "nominal design with the initial step. Flat fitness most often means that "

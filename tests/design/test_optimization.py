@@ -117,6 +117,8 @@ def test_a_cmaes_restart_is_said(caplog):
     assert restarted and len(said) == len(restarted)
     assert said[0].startswith(f"CMA-ES stopped after generation {restarted[0] - 1} (pycma: ")
     assert "tolflatfitness" in said[0] and "widen robot.design" in said[0]
+    assert [r["generation"] for r in opt.restarts] == restarted  # for summary.json
+    assert "tolflatfitness" in opt.restarts[0]["why"]
 
 
 def test_a_pickled_optimizer_carries_on():
@@ -222,6 +224,10 @@ def test_a_design_scored_before_is_not_simulated_again(experiment, tmp_path):
     lines = [json.loads(line) for line in (out / "evaluations.jsonl").read_text().splitlines()]
     repeats = [x for x in lines if "repeat_of" in x]
     assert len(lines) == 9 and repeats
+    # every proposal on one corner: pycma stops, which the summary and the run say
+    restarts = json.loads((out / "summary.json").read_text())["restarts"]
+    assert restarts == [{"generation": 2, "why": ["tolfun"]}]
+    assert "began its search again before generation 2 (tolfun)" in " ".join(r.stdout.split())
     first = {(x["generation"], x["index"]): x for x in lines}
     evaluator, _ = _evaluator(load_experiment(path), None)
     for x in repeats:
