@@ -54,8 +54,9 @@ def _print_summary(summary: dict, run_dir: Path) -> None:
         )
     if summary.get("restarts"):
         said = ", ".join(f"{r['generation']} ({', '.join(r['why'])})" for r in summary["restarts"])
+        plural = "s" if len(summary["restarts"]) > 1 else ""
         console.print(
-            f"the optimiser began its search again before generation {said}; the run's "
+            f"the optimiser began its search again before generation{plural} {said}; the run's "
             "legforge.log says why",
             highlight=False,
         )
