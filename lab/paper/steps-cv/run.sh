@@ -1,5 +1,5 @@
 #!/bin/bash
-# the meta-policy walking the hard-steps C_v and C_tau designs after the paper's U = 5 adaptation:
+# the meta-policy walking the hard-steps C_v, C_tau and C_p designs after the paper's U = 5 adaptation:
 # tracking, falls, joint torques and speeds, power; 100 episodes of 20 s on hard steps, seed 0
 # (the map's optimum (0.8, 1.2) and nominal were measured with the same command in ../steps-why)
 export OMP_WAIT_POLICY=PASSIVE
