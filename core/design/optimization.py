@@ -203,17 +203,8 @@ def _loop(
         _tell(optimizer, designs, generation, exp.objective_names)
         history.extend(generation)
         if progress:
-            progress(
-                Progress(
-                    g + 1,
-                    generations,
-                    history,
-                    time.perf_counter() - start,
-                    len(designs),
-                    len(designs),
-                    first_new,
-                )
-            )
+            n, elapsed = len(designs), time.perf_counter() - start
+            progress(Progress(g + 1, generations, history, elapsed, n, n, first_new))
     summary = _summary(exp, folder, executor, history, pol, constraints)
     summary["restarts"] = optimizer.restarts  # a resume replays them too
     if exp.evaluation.verify_seeds:
