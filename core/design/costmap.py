@@ -24,6 +24,8 @@ from legforge.design.optimization import (
 from legforge.runs.folder import RunFolder
 from legforge.sim.builders import design_constraints, design_dims
 
+OBJECTIVES = ("C_v", "C_tau", "C_p", "mcot", "torque", "power")  # a map's, unless asked
+
 
 def costmap(
     exp: Experiment,
@@ -39,7 +41,7 @@ def costmap(
     each cell is recorded as it arrives (``cells.jsonl``), and ``resume`` scores only the
     cells a killed map had not recorded."""
     registry = get_registry()
-    names = objectives or ["C_v", "C_tau", "C_p", "mcot", "torque", "power"]
+    names = objectives or list(OBJECTIVES)
     for n in names:
         registry.get("objectives", n)  # an unknown name fails here, before any work
     as_given = run_config(exp, given=True) | ({"policy": policy} if policy else {})

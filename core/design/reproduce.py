@@ -2,10 +2,11 @@
 run to the end, in pieces.
 
 Two kinds of job, each with its own folder under ``out``:
-- ``maps/<terrain>-seed<k>``: for the 2-D files, one cost map per terrain and seed, which
-  scores every objective of that terrain's files (C_v, C_tau and C_p) in one set of
-  rollouts; the optimum of each objective is read off the mean over seeds, with the
-  improvement over the nominal design paired by seed (95% interval);
+- ``maps/<terrain>-seed<k>``: for the 2-D files, one cost map per robot, terrain and seed,
+  which scores every objective of those files (C_v, C_tau and C_p for the paper's 2-D
+  files; torque, power and mcot for ANYmal B's) in one set of rollouts, whichever of those
+  files ``--only`` picks; the optimum of each objective is read off the mean over seeds,
+  with the improvement over the nominal design paired by seed (95% interval);
 - ``runs/<file stem>``: every file's optimisation, at its own budget or at ``budget``
   (generations x population), with its verdict; on 2-D, its path drawn on the terrain's map.
 Each terrain's map averaged over its seeds goes to ``maps/<terrain>-mean`` (``costmap.json``
@@ -18,6 +19,7 @@ written after every job.
 
 from __future__ import annotations
 
+import fnmatch
 import json
 import time
 from dataclasses import dataclass
@@ -29,10 +31,9 @@ from legforge.api.errors import UserError, given
 from legforge.config.loader import load_experiment
 from legforge.config.overrides import override
 from legforge.config.schema import Experiment
+from legforge.design.costmap import OBJECTIVES
 from legforge.design.verdict import interval, pair_file
 from legforge.runs.folder import RunFolder
-
-MAP_OBJECTIVES = ("C_v", "C_tau", "C_p")
 
 
 @dataclass
@@ -40,7 +41,8 @@ class Job:
     kind: str  # "map" or "run"
     name: str  # its folder under maps/ or runs/
     exp: Experiment
-    terrain: str  # the terrain's key, e.g. steps-hard
+    terrain: str  # the robot's and terrain's key, e.g. custom_quadruped-steps-hard
+    objectives: tuple[str, ...] = ()  # a map's: those of its terrain's files
 
     def folder(self, out: Path) -> Path:
         return out / ("maps" if self.kind == "map" else "runs") / self.name
@@ -73,40 +75,66 @@ def plan(
     seeds, to show whether adaptation changes the answer; with ``quick``, each optimisation
     searches without adaptation and its verdict adapts the designs as the file does
     (``evaluation.verify_updates``), in ``runs/<stem>-quick``."""
-    exps = _experiments(directory, only)
-    return _jobs(exps, budget, seeds, maps=maps, runs=runs, unadapted=unadapted, quick=quick)
+    every = _experiments(directory)
+    exps = [(f, exp) for f, exp in every if fnmatch.fnmatchcase(f.name, f"{only}.yaml")]
+    if not exps:
+        raise UserError(f"reproduce {directory}: no experiment file matches {only}.yaml there.")
+    asked = _map_objectives(every)  # a map scores all its terrain's files ask, --only or not
+    return _jobs(exps, asked, budget, seeds, maps=maps, runs=runs, unadapted=unadapted, quick=quick)
 
 
 def whole_matrix(directory: Path, *, budget: str | None = None, seeds: int = 2) -> list[Job]:
     """Every job whose results the table reports, whichever were run this time: each map
     with and without adaptation, each optimisation as the file has it and ``--quick``."""
-    exps = _experiments(directory, "*")
-    every = _jobs(exps, budget, seeds, maps=True, runs=True, unadapted=True, quick=False)
-    return every + _jobs(exps, budget, seeds, maps=False, runs=True, unadapted=False, quick=True)
+    exps = _experiments(directory)
+    asked = _map_objectives(exps)
+    every = _jobs(exps, asked, budget, seeds, maps=True, runs=True, unadapted=True, quick=False)
+    more = _jobs(exps, asked, budget, seeds, maps=False, runs=True, unadapted=False, quick=True)
+    return every + more
 
 
-def _experiments(directory: Path, only: str) -> list[tuple[Path, Experiment]]:
-    files = sorted(Path(directory).expanduser().glob(f"{only}.yaml"))
+def _experiments(directory: Path) -> list[tuple[Path, Experiment]]:
+    files = sorted(Path(directory).expanduser().glob("*.yaml"))
     if not files:
-        raise UserError(f"reproduce {directory}: no experiment file matches {only}.yaml there.")
+        raise UserError(f"reproduce {directory}: no experiment file (*.yaml) there.")
     return [(f, load_experiment(f)) for f in files]
 
 
-def _jobs(exps, budget, seeds, *, maps, runs, unadapted, quick) -> list[Job]:
+def map_key(exp: Experiment) -> str:
+    """The map a 2-D file's optimum is read off: its robot's and terrain's."""
+    return f"{exp.robot.type}-{terrain_key(exp)}"
+
+
+def _map_objectives(exps) -> dict[str, tuple[str, ...]]:
+    """Per map: every objective its terrain's 2-D files ask for, legforge's own in
+    ``costmap.OBJECTIVES``' order (C_v, C_tau, C_p, ...), a plugin's after them."""
+    asked: dict[str, list[str]] = {}
+    for _, exp in exps:
+        if len(exp.design_names) == 2:
+            asked.setdefault(map_key(exp), []).extend(o.type for o in exp.objectives)
+    order = {n: i for i, n in enumerate(OBJECTIVES)}  # sorted is stable: a plugin's as named
+    return {
+        key: tuple(sorted(dict.fromkeys(names), key=lambda n: order.get(n, len(order))))
+        for key, names in asked.items()
+    }
+
+
+def _jobs(exps, asked, budget, seeds, *, maps, runs, unadapted, quick) -> list[Job]:
     jobs: list[Job] = []
     if maps:
         terrains: dict[str, Experiment] = {}
         for _, exp in exps:
             if len(exp.design_names) == 2:
-                terrains.setdefault(f"{exp.robot.type}-{terrain_key(exp)}", exp)
+                terrains.setdefault(map_key(exp), exp)
         for key, exp in terrains.items():
+            names = asked[key]
             for k in range(seeds):
                 seeded = override(exp, {"seed": exp.seed + k}, f"reproduce seed {k}")
-                jobs.append(Job("map", f"{key}-seed{exp.seed + k}", seeded, key))
+                jobs.append(Job("map", f"{key}-seed{exp.seed + k}", seeded, key, names))
                 if unadapted:
                     bare = override(seeded, {"adaptation": {"updates": 0}}, "reproduce")
                     name = f"{key}-unadapted-seed{exp.seed + k}"
-                    jobs.append(Job("map", name, bare, f"{key}-unadapted"))
+                    jobs.append(Job("map", name, bare, f"{key}-unadapted", names))
     if runs:
         jobs += [_run_job(f, exp, budget, quick) for f, exp in exps]
     return jobs
@@ -120,7 +148,7 @@ def _run_job(path: Path, exp: Experiment, budget: str | None, quick: bool) -> Jo
         updates = exp.adaptation.updates
         checked = {"adaptation": {"updates": 0}, "evaluation": {"verify_updates": updates}}
         sized, name = override(sized, checked, f"reproduce --quick ({path})"), f"{name}-quick"
-    return Job("run", name, sized, f"{exp.robot.type}-{terrain_key(exp)}")
+    return Job("run", name, sized, map_key(exp))
 
 
 def _sized(exp: Experiment, budget: str | None, path: Path) -> Experiment:
@@ -161,7 +189,7 @@ def run_matrix(
         clock = JobClock(folder, walls.get(job.name, 0.0))
         resume = (folder / "config.yaml").exists()  # killed part-way: it goes on
         if job.kind == "map":
-            names = list(MAP_OBJECTIVES)
+            names = list(job.objectives)
             costmap(
                 job.exp, folder, (grid, grid), objectives=names, resume=resume, progress=clock.tick
             )
@@ -344,7 +372,7 @@ def map_optima(maps: list[dict]) -> dict:
     first = maps[0]
     axes = [np.asarray(a) for a in first["axes"]]
     nominal = [int(np.argmin(np.abs(a - n))) for a, n in zip(axes, first["nominal"], strict=True)]
-    out = {"seeds": len(maps), "names": first["names"]}
+    out = {"seeds": len(maps), "names": first["names"], "objectives": first["objectives"]}
     for name in first["objectives"]:
         costs = np.array([m["costs"][name] for m in maps], dtype=float)  # (seeds, ny, nx)
         mean = np.nanmean(costs, axis=0)
@@ -368,9 +396,7 @@ def specialised(optima: dict, folders: list[RunFolder]) -> dict:
     """Each objective's optimum with its specialised-policy check against the nominal cell,
     where one of the map's folders holds it (``legforge verify MAP --design ... --against
     ... --objective NAME`` writes ``verify-<objective>-<optimum>-against-<nominal>.json``)."""
-    for name in MAP_OBJECTIVES:
-        if name not in optima:
-            continue
+    for name in optima["objectives"]:
         o = optima[name]
         pair = pair_file(name, o["optimum"], o["nominal"])
         found = (f.read_json(pair, derived=True) for f in folders)
@@ -424,16 +450,15 @@ def table(result: dict) -> str:
         "| --- | --- | --- | --- | ---: | ---: | --- |",
     ]
     for key, optima in result["maps"].items():
-        for name in MAP_OBJECTIVES:
-            if name in optima:
-                o = optima[name]
-                std = o["seed_std_at_nominal"]
-                lines.append(
-                    f"| {key} ({optima['seeds']} seeds) | {name} | ({o['optimum'][0]:.2f}, "
-                    f"{o['optimum'][1]:.2f}) | {_pct(o['improvement_percent'])} | "
-                    f"{'-' if std is None else f'{std:.3g}'} | {o['spread_over_designs']:.3g} | "
-                    f"{_checked(o.get('verified'))} |"
-                )
+        for name in optima["objectives"]:
+            o = optima[name]
+            std = o["seed_std_at_nominal"]
+            lines.append(
+                f"| {key} ({optima['seeds']} seeds) | {name} | ({o['optimum'][0]:.2f}, "
+                f"{o['optimum'][1]:.2f}) | {_pct(o['improvement_percent'])} | "
+                f"{'-' if std is None else f'{std:.3g}'} | {o['spread_over_designs']:.3g} | "
+                f"{_checked(o.get('verified'))} |"
+            )
     for key, rho in result.get("adaptation", {}).items():
         said = ", ".join(f"{n} {r:.2f}" for n, r in rho.items())
         lines.append(f"\n{key}: rank correlation of the maps with and without adaptation: {said}")

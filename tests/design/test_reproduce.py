@@ -19,7 +19,7 @@ from legforge.design.reproduce import (
 from legforge.design.verdict import pair_file
 from legforge.runs.folder import RunFolder
 
-from ..conftest import TRAIN, run_cli
+from ..conftest import ROOT, TRAIN, run_cli
 
 
 def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy, tmp_path):
@@ -40,13 +40,14 @@ def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy,
     mean = json.loads((out / "maps" / "custom_quadruped-flat-mean" / "costmap.json").read_text())
     seeds = [json.loads((out / "maps" / s / "costmap.json").read_text()) for s in mean["seeds"]]
     assert mean["seeds"] == ["custom_quadruped-flat-seed2", "custom_quadruped-flat-seed3"]
-    for name in ("C_v", "C_tau", "C_p"):  # each cell the mean of the seeds' costs
+    assert mean["objectives"] == ["C_v", "C_tau"]  # what the terrain's files ask for
+    for name in ("C_v", "C_tau"):  # each cell the mean of the seeds' costs
         pairs = zip(*(np.ravel(s["costs"][name]) for s in seeds), strict=True)
         assert np.allclose(np.ravel(mean["costs"][name]), [(a + b) / 2 for a, b in pairs])
         assert (out / "maps" / "custom_quadruped-flat-mean" / f"costmap_{name}.png").exists()
     result = json.loads((out / "reproduce.json").read_text())
     optima = result["maps"]["custom_quadruped-flat"]
-    assert optima["seeds"] == 2 and set(optima) >= {"C_v", "C_tau", "C_p"}
+    assert optima["seeds"] == 2 and optima["objectives"] == ["C_v", "C_tau"]
     assert set(result["runs"]) == {"2d_C_v_flat", "2d_C_tau_flat"}
     run = json.loads((out / "runs" / "2d_C_v_flat" / "summary.json").read_text())
     assert run["evaluations"] == 3  # the budget: 1 generation of 3
@@ -75,7 +76,7 @@ def test_reproduce_runs_a_small_matrix_and_a_rerun_only_finishes_it(meta_policy,
     r = run_cli(*args, "--unadapted", "--no-runs")  # the maps again without adaptation
     assert r.returncode == 0, r.stderr
     rho = json.loads((out / "reproduce.json").read_text())["adaptation"]["custom_quadruped-flat"]
-    assert set(rho) == {"C_v", "C_tau", "C_p"} and all(-1 <= v <= 1 for v in rho.values())
+    assert set(rho) == {"C_v", "C_tau"} and all(-1 <= v <= 1 for v in rho.values())
     md = (out / "reproduce.md").read_text()  # this piece ran maps only: the table keeps all
     assert "| 2d_C_tau_flat |" in md and "| custom_quadruped-flat (2 seeds) | C_v |" in md
     r = run_cli("reproduce", papers, "--out", out, "--budget", "lots")
@@ -98,6 +99,21 @@ def test_map_optima_pairs_the_seeds():
     assert abs(imp["mean"] - 20.0) < 1e-9 and abs(imp["low"] - 20.0) < 1e-9
 
 
+def test_a_map_scores_what_its_terrains_files_ask_for(tmp_path):
+    """ANYmal B's map scores torque, power and mcot (the Vitruvio comparison's objectives),
+    and a map run with --only scores every objective of its terrain's files, not only the
+    chosen file's."""
+    for job in plan(ROOT / "examples" / "paper", only="anymal_b_torque", runs=False):
+        assert job.name.startswith("anymal_b-flat-seed")
+        assert job.objectives == ("mcot", "torque", "power")
+    files = {"a_power": ("power", "flat"), "b_C_v": ("C_v", "flat"), "c_mcot": ("mcot", "steps")}
+    for stem, (cost, terrain) in files.items():
+        data = {**TRAIN, "objective": {"type": cost}, "terrain": {"type": terrain}}
+        (tmp_path / f"{stem}.yaml").write_text(yaml.safe_dump(data))
+    (flat,) = plan(tmp_path, only="a_power", seeds=1, runs=False)
+    assert flat.name == "custom_quadruped-flat-seed2" and flat.objectives == ("C_v", "power")
+
+
 def test_a_quick_matrix_searches_unadapted_and_verifies_adapted(tmp_path):
     (tmp_path / "2d_C_v_flat.yaml").write_text(
         yaml.safe_dump({**TRAIN, "objective": {"type": "C_v"}})
@@ -113,6 +129,7 @@ def test_a_map_optimum_carries_its_specialised_policy_check(tmp_path):
     """The table reads the pair file `legforge verify MAP --design ... --against ...` wrote
     for the optimum and the nominal cell, under that objective only."""
     optima = {
+        "objectives": ["C_v", "C_p"],
         "C_v": {"optimum": [0.7000000000000001, 0.9], "nominal": [1.0, 1.0]},
         "C_p": {"optimum": [1.0, 0.9], "nominal": [1.0, 1.0]},
     }
