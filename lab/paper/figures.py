@@ -36,6 +36,11 @@ def ranks(x):
     return np.argsort(np.argsort(x.ravel()))
 
 
+def said(v):
+    """A cost as the tables write it: one decimal, or four digits for a small one (mcot)."""
+    return f"{v:,.1f}" if abs(v) >= 10 else f"{v:.4g}"
+
+
 def maps(folders):
     data = [json.loads((f / "costmap.json").read_text()) for f in folders]
     ax, ay = (np.asarray(a) for a in data[0]["axes"])
@@ -44,12 +49,12 @@ def maps(folders):
         costs = [np.asarray(d["costs"][name], float) for d in data]
         mean = np.mean(costs, axis=0)
         cheapest = [
-            f"({ax[i % len(ax)]:.1f}, {ay[i // len(ax)]:.1f}) {mean.ravel()[i]:,.1f}"
+            f"({ax[i % len(ax)]:.1f}, {ay[i // len(ax)]:.1f}) {said(mean.ravel()[i])}"
             for i in np.argsort(mean.ravel())[:3]
         ]
-        line = f"{name}: {', '.join(cheapest)}; nominal {mean[iy, ix]:,.1f}"
-        line += f" ({100 * (1 - mean.min() / mean[iy, ix]):.1f}% above the cheapest);"
-        line += f" at (1.4, 1.4) {mean[-1, -1]:,.1f}"
+        line = f"{name}: {', '.join(cheapest)}; nominal {said(mean[iy, ix])}"
+        line += f" (the cheapest {100 * (1 - mean.min() / mean[iy, ix]):.1f}% below it);"
+        line += f" at (1.4, 1.4) {said(mean[-1, -1])}"
         if len(costs) > 1:
             line += f"; rank correlation {np.corrcoef(ranks(costs[0]), ranks(costs[1]))[0, 1]:.2f}"
         print(line)

@@ -1,4 +1,4 @@
-"""The flat 9 x 9 cost maps against each design's statics, read off its compiled model.
+"""A robot's 9 x 9 cost maps against each design's statics, read off its compiled model.
 
 For every cell of the map: the joint torques that hold the nominal stance (each foot
 carrying a quarter of the weight), the standing height and the mass, and the rank
@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 import legforge
 from legforge.sim.builders import robot_dims
@@ -29,7 +30,8 @@ def spearman(a, b):
 
 maps = [json.loads((Path(m) / "costmap.json").read_text()) for m in sys.argv[1:]]
 names, (thighs, shanks) = maps[0]["names"], maps[0]["axes"]
-robot, dims = robot_dims("custom_quadruped")
+robot_type = yaml.safe_load((Path(sys.argv[1]) / "config.yaml").read_text())["robot"]["type"]
+robot, dims = robot_dims(robot_type)  # the map's robot, as its config.yaml names it
 factory = ModelFactory(robot, [next(d for d in dims if d.name == n) for n in names], None)
 shape = (len(shanks), len(thighs))  # costs are indexed [shank][thigh]
 hfe, kfe, height, mass = (np.zeros(shape) for _ in range(4))
@@ -40,7 +42,7 @@ for i, shank in enumerate(shanks):
         hfe[i, j], kfe[i, j] = tau[:, 1].mean(), tau[:, 2].mean()
         height[i, j], mass[i, j] = built.standing_height_m, built.total_mass_kg
 squared = 4 * (hfe**2 + kfe**2)  # per step, all legs (HAA carries ~0 at the stance)
-print(f"legforge {legforge.__version__}; cells {shape[0]} x {shape[1]}")
+print(f"legforge {legforge.__version__}; {robot_type}, cells {shape[0]} x {shape[1]}")
 nominal = (
     int(np.argmin(np.abs(np.array(shanks) - 1))),
     int(np.argmin(np.abs(np.array(thighs) - 1))),
