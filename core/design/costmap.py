@@ -18,6 +18,7 @@ from legforge.design.optimization import (
     _setup,
     _start,
     infeasible_record,
+    recorded_config,
     run_config,
     run_tasks,
 )
@@ -96,7 +97,7 @@ def _opened(folder: RunFolder, exp: Experiment, as_given: dict, resume: bool, de
             f"{given('resume', folder.path)}: no cost map was started there (no "
             "config.yaml); start it without --resume."
         )
-    folder.check_config(config)
+    folder.check_config(config, resolved=recorded_config(folder))
     folder.record_resume(config)
     recorded = {}
     for line in folder.read_lines(folder.cells):

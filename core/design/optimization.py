@@ -46,6 +46,17 @@ def run_config(exp: Experiment, given: bool = False) -> dict:
     return data
 
 
+def recorded_config(folder: RunFolder) -> dict | None:
+    """The experiment a run folder's ``config.yaml`` records, as this legforge resolves it
+    (an option added since at its default); None where it no longer validates."""
+    from legforge.config.loader import load_experiment
+
+    try:
+        return run_config(load_experiment(folder.path / "config.yaml"))
+    except Exception:  # noqa: BLE001 - then the record is compared as it is written
+        return None
+
+
 def make_optimizer(exp: Experiment, registry=None, constraints=None):
     """The experiment's optimiser; with ``constraints`` (``DesignConstraints``) it is given
     their violation to keep its proposals feasible."""
@@ -127,7 +138,8 @@ def optimize(
     setup, pol, exp = _setup(exp, policy)
     config = run_config(exp)
     if resume and folder.has_run():
-        folder.check_config(config, before=before)  # before: a folder of legforge <= 0.1
+        # before: a folder of legforge <= 0.1; resolved: one recorded before an option was
+        folder.check_config(config, before=before, resolved=recorded_config(folder))
         folder.record_resume(config)
     constraints = design_constraints(exp)
     constraints.check_space(exp.seed)  # a box with no feasible design: refused here

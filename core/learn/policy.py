@@ -131,7 +131,9 @@ def outside(trained_over: dict[str, tuple[float, float]], exp: Experiment) -> li
 
 # what a policy fixes, by section (None: every key); its robot's design space is the user's
 _FIXED = {"environment": None, "robot": None, "training": ("hidden_dims",)}
-_OPEN = ("type", "design")
+# the physics step (the built-in robots' ``physics_step_s``) is the user's too: the policy
+# acts every 20 ms whatever it is, so a finer step scores the same controller more finely
+_OPEN = ("type", "design", "physics_step_s")
 
 
 def simulated(policy: Policy, exp: Experiment | None = None, source: str = "the experiment"):

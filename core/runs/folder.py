@@ -155,9 +155,12 @@ class RunFolder:
             )
         return self.last_checkpoint
 
-    def check_config(self, config: dict, before: dict | None = None) -> None:
+    def check_config(
+        self, config: dict, before: dict | None = None, resolved: dict | None = None
+    ) -> None:
         """Refuse a resume whose experiment differs from the run's (``before``: the same
-        experiment as an older legforge recorded it, also accepted)."""
+        experiment as an older legforge recorded it, also accepted; ``resolved``: the
+        run's record as this legforge resolves it, a key added since at its default)."""
         path = self.path / "config.yaml"
         if not path.exists():
             raise UserError(
@@ -177,7 +180,7 @@ class RunFolder:
         if "backend" not in saved:  # recorded before backends were plugins: the default's
             saved["backend"] = {"type": DEFAULT_BACKEND}
         keys = differing_sections(saved, config, *([before] if before is not None else []))
-        if keys:
+        if keys and resolved != config:
             raise UserError(
                 f"{given('resume', self.path)}: the run was made from a different experiment "
                 f"(sections that differ: {', '.join(keys)}). Resume with the file it was made "

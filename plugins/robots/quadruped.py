@@ -92,11 +92,16 @@ def default_pose(fig: QuadrupedFigures) -> np.ndarray:
     return np.array(pose)
 
 
-def build_quadruped(fig: QuadrupedFigures, name: str) -> mujoco.MjSpec:
+PHYSICS_STEP_S = 0.005  # 4 physics steps per 20 ms control step
+
+
+def build_quadruped(
+    fig: QuadrupedFigures, name: str, physics_step_s: float = PHYSICS_STEP_S
+) -> mujoco.MjSpec:
     spec = mujoco.MjSpec()
     spec.modelname = name
     spec.nuser_actuator = DRIVE_USERDATA
-    spec.option.timestep = 0.005
+    spec.option.timestep = physics_step_s
     spec.compiler.degree = False  # every angle here is in radians (MjSpec's default: degrees)
     spec.compiler.inertiafromgeom = mujoco.mjtInertiaFromGeom.mjINERTIAFROMGEOM_AUTO
     base = spec.worldbody.add_body(name="base", pos=[0, 0, 0.7])

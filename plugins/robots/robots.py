@@ -10,11 +10,13 @@ from typing import ClassVar, Literal
 
 import mujoco
 import numpy as np
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from legforge.api import JOINT_ROLES, DesignDefault, Motor, PluginConfig, Robot
+from legforge.plugins.robots.model_file import CONTROL_PERIOD_S
 from legforge.plugins.robots.quadruped import (
     GROUND_CONAFFINITY,
+    PHYSICS_STEP_S,
     QUADRUPED_LEGS,
     QuadrupedFigures,
     build_quadruped,
@@ -114,6 +116,26 @@ class QuadrupedConfig(PluginConfig):
     kd_nms_rad: float | None = Field(
         None, ge=0, description="Joint damping, N m s/rad; unset: the robot's own figure."
     )
+    physics_step_s: float = Field(
+        PHYSICS_STEP_S,
+        gt=0,
+        le=CONTROL_PERIOD_S,
+        description="Physics step, s; the 20 ms control step is simulated in 0.02 / "
+        "physics_step_s steps, so it must divide 0.02 (0.005, 0.0025, 0.002, 0.001, ...). "
+        "A finer step is slower and resolves the torques of short, light legs better "
+        "(REPRODUCTION.md, 'Does the 5 ms physics step resolve the costs?').",
+    )
+
+    @field_validator("physics_step_s")
+    @classmethod
+    def _divides_the_control_step(cls, step: float) -> float:
+        steps = CONTROL_PERIOD_S / step
+        if abs(steps - round(steps)) > 1e-6:
+            raise ValueError(
+                f"{step:g} s does not divide the 0.02 s control step; give 0.02 / n, e.g. "
+                "0.005, 0.0025, 0.002 or 0.001"
+            )
+        return step
 
 
 class QuadrupedRobot(Robot):
@@ -125,7 +147,7 @@ class QuadrupedRobot(Robot):
     ground_conaffinity = GROUND_CONAFFINITY
 
     def build_spec(self):
-        return build_quadruped(self.figures, self.name)
+        return build_quadruped(self.figures, self.name, self.config.physics_step_s)
 
     def default_joint_pos(self) -> np.ndarray:
         return default_pose(self.figures)

@@ -55,6 +55,10 @@ BAD = {
     "not a mapping": ("- 1\n- 2\n", ["mapping of sections"]),
     "duplicate key": (VALID + "seed: 4\n", ["line 10", "'seed' appears twice"]),
     "missing section": (VALID.replace("objective: {type: C_tau}\n", ""), ["objective", "missing"]),
+    "a physics step that does not divide the control step": (
+        VALID.replace("type: custom_quadruped", "type: custom_quadruped\n  physics_step_s: 0.003"),
+        ["line 3", "robot.physics_step_s", "does not divide the 0.02 s control step", "0.001"],
+    ),
     "a preset that is not a name": (  # once a TypeError from the preset lookup
         VALID + "environment: {preset: []}\n",
         ["line 10", "environment.preset", "'paper', 'sharp' or 'stride'"],

@@ -260,10 +260,17 @@ def test_mismatched_resume_is_refused(experiment, tmp_path):
     # a folder recorded before backends were plugins ran on the default one: it resumes
     config = yaml.safe_load((out / "config.yaml").read_text())
     assert config.pop("backend") == {"type": "mujoco_batch"}
+    # and one recorded before an option was added (here robot.physics_step_s) ran at its
+    # default: it resumes too
+    assert config["robot"].pop("physics_step_s") == 0.005
     (out / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
     r = run_cli("optimize", experiment(), "--resume", out)
     assert r.returncode == 0, r.stderr
     assert (out / "evaluations.jsonl").read_text() == before
+    config["robot"]["physics_step_s"] = 0.001  # recorded at another step: refused
+    (out / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+    r = run_cli("optimize", experiment(), "--resume", out)
+    assert r.returncode == 2 and "different experiment" in r.stderr and "robot" in r.stderr
 
 
 def test_costmap_scores_a_grid_for_several_objectives(experiment, tmp_path):

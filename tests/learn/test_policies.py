@@ -166,6 +166,9 @@ def test_a_key_that_contradicts_the_policy_is_refused(write_yaml):
         resolve(_experiment(write_yaml, robot=robot))
     same = {**robot, "kp_nm_rad": 300}  # a key that agrees with the policy is welcome
     assert resolve(_experiment(write_yaml, robot=same))[1].robot.kp_nm_rad == 300
+    finer = {**same, "physics_step_s": 0.001}  # the physics step is the user's: 20 ms control
+    assert resolve(_experiment(write_yaml, robot=finer))[1].robot.physics_step_s == 0.001
+    assert resolve(_experiment(write_yaml, robot=same))[1].robot.physics_step_s == 0.005
 
 
 def test_the_run_folder_keeps_the_users_file_and_what_was_simulated(tmp_path):

@@ -314,6 +314,24 @@ def test_robot_options_set_the_joint_gains():
     assert stiff.pd_gains(model) == (300.0, 6.0)
 
 
+def test_the_physics_step_is_a_robot_option_and_the_control_step_stays_20_ms():
+    """``robot.physics_step_s`` (the built-in quadrupeds'): the model's step, and as many
+    physics steps per 20 ms control step as it takes; the robot still walks."""
+    from legforge.plugins.robots.robots import AnymalB
+
+    _, dims = robot_dims("anymal_b")
+    fine = AnymalB(AnymalB.Config(physics_step_s=0.001))
+    f = ModelFactory(fine, dims, None)
+    assert f.model(f.nominal).opt.timestep == 0.001
+    env = BatchEnv(f, 4, commands=CommandRanges(), seed=0, nthread=2)
+    assert env.substeps == 20 and abs(env.dt - 0.02) < 1e-12
+    coarse = BatchEnv(ModelFactory(AnymalB(), dims, None), 4, commands=CommandRanges(), seed=0)
+    assert coarse.substeps == 4  # the default 5 ms
+    for _ in range(25):
+        env.step(torch.zeros(4, env.num_actions))
+    assert np.isfinite(env.signals["joint_torque_nm"]).all() and env.diverged_total == 0
+
+
 def rollout(env, steps, seed):
     gen = torch.Generator().manual_seed(seed)
     out = []
