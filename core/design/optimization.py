@@ -138,7 +138,7 @@ def optimize(
     setup, pol, exp = _setup(exp, policy)
     config = run_config(exp)
     if resume and folder.has_run():
-        # before: a folder of legforge <= 0.1; resolved: one recorded before an option was
+        # before: a folder of legforge <= 0.1; resolved: one recorded before an option existed
         folder.check_config(config, before=before, resolved=recorded_config(folder))
         folder.record_resume(config)
     constraints = design_constraints(exp)
