@@ -6,7 +6,8 @@ the physics substeps, and take power as the product of those means (``C_p``, ``p
 power. This probe walks a policy (deterministic, unadapted, the forward command of the
 ANYmal B files) at some designs and prints, per design, both readings of positive power
 and of the squared torque (substep means of tau^2 from the torques each substep applied),
-at the robot's 5 ms physics step and at a finer one, whose substep mean is the reference.
+at the robot's 5 ms physics step and at finer ones (`robot.physics_step_s`), the finest
+step's substep mean the reference.
 
     python lab/power-resolution/probe.py anymal_b "0.6 0.6" "1.0 1.0" "1.3 1.1" ...
 """
@@ -37,23 +38,16 @@ fixed = {"v_x_mps": [args.vx, args.vx], "v_y_mps": [0.0, 0.0], "w_z_rad_s": [0.0
 exp = override(exp, {"evaluation": {"commands": fixed}}, "probe")
 rows = []
 for dt in (float(t) for t in args.timesteps.split(",")):
-    factory = model_factory(exp)
-    spec_of = factory._spec
-
-    def fine(design, friction, spec_of=spec_of, dt=dt):
-        spec = spec_of(design, friction)
-        spec.option.timestep = dt
-        return spec
-
-    factory._spec = fine
+    at_step = override(exp, {"robot": {"physics_step_s": dt}}, "probe")
+    factory = model_factory(at_step)
     substeps = round(0.02 / dt)
     for text in args.designs:
         design = np.array([float(v) for v in text.split()])
         env = BatchEnv(
             factory, args.envs, commands=exp.evaluation.commands, seed=0, substeps=substeps,
-            environment=exp.environment, backend=exp.backend,
+            environment=at_step.environment, backend=at_step.backend,
         )  # fmt: skip
-        learner = Learner(env, exp.training, steps=1)
+        learner = Learner(env, at_step.training, steps=1)
         learner.load(policy.weights, optimizer=False)
         env.set_designs(np.tile(design, (args.envs, 1)))
         env.control_log = []
