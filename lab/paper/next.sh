@@ -6,6 +6,7 @@
 #   LEGFORGE=~/lf-venv/bin/legforge PAPER=~/lf-stable/examples/paper nohup lab/paper/next.sh &
 set -e
 L=${LEGFORGE:-legforge}
+PY=${PYTHON:-$(dirname "$(command -v "$L")")/python}
 P=${PAPER:-examples/paper}
 OUT=${OUT:-~/legforge-runs/paper}
 export OMP_WAIT_POLICY=PASSIVE
@@ -27,3 +28,7 @@ maps 2d_C_v_steps_easy
 maps anymal_b_torque
 small '4d_*'
 small 'anymal_b_*'
+# ANYmal B's torque ranking is the 5 ms physics step's (REPRODUCTION.md, "Does the 5 ms
+# physics step resolve the costs?"): its verdict's designs again at 1 ms, on the same seeds.
+R=$(dirname "$0")/../power-resolution
+"$PY" "$R/verdict_at.py" "$OUT/runs/anymal_b_torque-quick" --out "$R"
