@@ -128,7 +128,12 @@ def run(folder):
         best = top if best is None or top["cost"] < best["cost"] else best
         design = ", ".join(f"{v:.3g}" for v in best["design"])
         mean_s = np.mean([e["wall_s"] for e in gen])
-        said = f"best so far ({design}) {best['cost']:,.0f}"
+        cost = best["cost"]
+        said = (
+            f"best so far ({design}) {cost:,.0f}"
+            if cost >= 1000
+            else f"best so far ({design}) {cost:.4g}"
+        )
         print(f"generation {g}: {mean_s:.1f} s per candidate; {said}")
     final = np.asarray(min(lines, key=lambda e: e["cost"])["design"])
     near = [
