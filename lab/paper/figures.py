@@ -128,12 +128,9 @@ def run(folder):
         best = top if best is None or top["cost"] < best["cost"] else best
         design = ", ".join(f"{v:.3g}" for v in best["design"])
         mean_s = np.mean([e["wall_s"] for e in gen])
-        cost = best["cost"]
-        said = (
-            f"best so far ({design}) {cost:,.0f}"
-            if cost >= 1000
-            else f"best so far ({design}) {cost:.4g}"
-        )
+        cost = best["cost"]  # C_v is about 20, C_tau about a million
+        shown = f"{cost:,.0f}" if cost >= 1000 else f"{cost:.4g}"
+        said = f"best so far ({design}) {shown}"
         print(f"generation {g}: {mean_s:.1f} s per candidate; {said}")
     final = np.asarray(min(lines, key=lambda e: e["cost"])["design"])
     near = [
