@@ -49,10 +49,16 @@ try:
 finally:
     executor.close()
 new["wall_s"] = time.perf_counter() - start
+
+
+def cost(x):
+    return f"{x:,.1f}" if abs(x) >= 100 else f"{x:.4g}"  # mcot is about 0.3
+
+
 for label, v in ((f"{was * 1000:g} ms, the run's verdict", old), (f"{args.step * 1000:g} ms", new)):
     imp = v["improvement_percent"]
     print(
-        f"{label}: best {v['best_mean']:,.1f} against nominal {v['nominal_mean']:,.1f}: "
+        f"{label}: best {cost(v['best_mean'])} against nominal {cost(v['nominal_mean'])}: "
         f"{imp['mean']:.1f}% [{imp['low']:.1f}, {imp['high']:.1f}]"
     )
 print(f"wall {new['wall_s'] / 60:.1f} min")
