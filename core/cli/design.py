@@ -77,7 +77,40 @@ def _print_summary(summary: dict, run_dir: Path) -> None:
         )
 
 
+def _print_fall_gate_map(data: dict) -> None:
+    """How many of a map's cells the policy does not walk (the fall gate)."""
+    rates = [r for row in data.get("fall_rates") or [] for r in row if r is not None]
+    gate = data.get("max_fall_rate")
+    fallen = [r for r in rates if gate is not None and r > gate]
+    if fallen:
+        console.print(
+            f"the policy does not walk at {len(fallen)} of {len(rates)} scored cells: it fell in "
+            f"more than {gate:.0%} of their scoring episodes (up to {max(fallen):.0%}; "
+            "evaluation.max_fall_rate), so their costs compare falls, not designs; the plots "
+            "mark them with a red x",
+            highlight=False,
+        )
+
+
+def not_walking(gate: dict, where: str) -> str:
+    """The fall gate's line for ``gate`` (a summary's ``falls`` or a verdict)."""
+    rates = gate.get("fall_rates", gate)
+    said = " and ".join(
+        f"{rates[k]:.0%} of the {k} design's"
+        for k in ("best", "nominal")
+        if rates.get(k) is not None and rates[k] > gate["max_fall_rate"]
+    )
+    return (
+        f"the policy does not walk here ({where}): it fell in {said} scoring episodes, above "
+        f"evaluation.max_fall_rate {gate['max_fall_rate']:.0%}, so the costs compare falls, "
+        "not designs; the answer needs a policy that walks this terrain"
+    )
+
+
 def _print_verdict(summary: dict) -> None:
+    falls = summary.get("falls")
+    if falls and not falls["walks"]:
+        console.print(not_walking(falls, "on the search's seed"), highlight=False)
     v = summary.get("verdict")
     if not v:
         return
@@ -99,6 +132,8 @@ def _print_verdict(summary: dict) -> None:
         + ("" if v["established"] else "; the improvement is not established"),
         highlight=False,
     )
+    if not v.get("walks", True):
+        console.print(not_walking(v, "on the fresh seeds"), highlight=False)
     for r in v["runners_up"]:
         d, more = r["design"], r["more_than_best"]
         where = ", ".join(f"{x:.3f}" for x in d)
@@ -196,6 +231,7 @@ def costmap(
             f"{data['axes'][0][ix]:.3f}, {data['names'][1]} = {data['axes'][1][iy]:.3f}",
             highlight=False,
         )
+    _print_fall_gate_map(data)
     for label, grid_margins in data.get("margins", {}).items():
         m = np.array(grid_margins)
         console.print(

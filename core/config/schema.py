@@ -144,6 +144,15 @@ class EvaluationConfig(Section):
         "two to four times faster, REPRODUCTION.md) is checked here under the paper's "
         "adaptation: verify_updates: 5.",
     )
+    max_fall_rate: float = Field(
+        0.10,
+        ge=0,
+        le=1,
+        description="The fall gate: a scoring in which the robot falls in more than this share "
+        "of its episodes (each environment's rollout is one episode; a fall ends it and starts "
+        "the next) marks the design as one the policy does not walk, and a verdict over such a "
+        "design is never established: its cost says more about the controller than the design.",
+    )
 
 
 class CompareConfig(Section):

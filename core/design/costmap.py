@@ -81,6 +81,7 @@ def costmap(
         for i, (d, ms, ok) in enumerate(zip(designs, margins, feasible, strict=True))
     ]
     data = _map(dims, axes, names, results, margins, constraints)
+    data["max_fall_rate"] = exp.evaluation.max_fall_rate
     folder.write_json("costmap.json", data)
     return data
 
@@ -127,6 +128,9 @@ def _map(dims, axes, names: list[str], results: list[dict], margins: list, const
             n: rows([None if r["reason"] else r["costs"][n] for r in results]) for n in names
         },
         "reasons": {str(r["design"]): r["reason"] for r in results if r["reason"]},
+        # the fall gate's figure per cell: the share of its scoring episodes that ended in a
+        # fall (null where not scored, or in a cell recorded before episodes were counted)
+        "fall_rates": rows([(r.get("metrics") or {}).get("fall_rate") for r in results]),
         "nominal": [d.nominal for d in dims],
     }
     if constraints:  # each constraint's margin per cell, rows as the costs'

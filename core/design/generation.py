@@ -100,6 +100,7 @@ class GenerationEvaluator:
             part = {k: v[:, c * n : (c + 1) * n] for k, v in signals.items() if v.ndim > 1}
             part["total_mass_kg"] = signals["total_mass_kg"][0, c * n : (c + 1) * n]
             diverged = int(part.pop("diverged").sum())
+            falls, episodes = fall_count(part.pop("ended"), part["fell"])
             costs = {name: float(np.mean(obj(part))) for name, obj in self.objectives.items()}
             cost, reason = next(iter(costs.values())), None
             if diverged:  # the rollout it was scored on is not the design's: never trust it
@@ -114,12 +115,15 @@ class GenerationEvaluator:
                     "cost": cost,
                     "costs": costs,
                     "reason": reason,
+                    "walks": falls <= self.exp.evaluation.max_fall_rate * episodes,
                     "metrics": {
                         "vel_error_mps": float(part["vel_error_mps"].mean()),
                         "yaw_rate_error_rad_s": float(part["yaw_rate_error_rad_s"].mean()),
                         "mean_torque_nm": float(np.abs(part["joint_torque_nm"]).mean()),
                         "mech_power_w": float(part["mech_power_w"].mean()),
-                        "falls": int(part["fell"].sum()),
+                        "falls": falls,
+                        "episodes": episodes,
+                        "fall_rate": falls / episodes,
                         "adaptation_reward": adapt_rewards[c].tolist(),
                         "total_mass_kg": float(part["total_mass_kg"][0]),
                     },
@@ -147,9 +151,35 @@ class GenerationEvaluator:
         def observe(t: Transition) -> None:
             for key, value in env.signals.items():
                 record.setdefault(key, []).append(np.array(value, dtype=np.float32))
+            record.setdefault("ended", []).append(t.dones.numpy().astype(bool))
 
         rollout(env, act, steps, observe, timing=timing)
         return {k: np.stack(v) for k, v in record.items()}
+
+
+def fall_count(ended: np.ndarray, fell: np.ndarray) -> tuple[int, int]:
+    """Falls and episodes of a scoring rollout, from its ``(steps, envs)`` episode ends and
+    falls: each environment starts one episode, and every end but one on the last step
+    starts the next (a fall restarts the robot; a time-out, in a window longer than an
+    episode, too)."""
+    return int(fell.sum()), int(ended.shape[1] + ended[:-1].sum())
+
+
+def walks_summary(results: list[dict], max_fall_rate: float) -> dict:
+    """The fall gate over several scorings of one design (e.g. one per seed): the share of
+    all their episodes that ended in a fall, and whether it stays within the gate (None
+    where no scoring counted its episodes)."""
+    falls = episodes = 0
+    for r in results:
+        m = r.get("metrics") or {}
+        falls += m.get("falls", 0)
+        episodes += m.get("episodes", 0) or 0
+    rate = falls / episodes if episodes else None
+    return {
+        "fall_rate": rate,
+        "walks": None if rate is None else rate <= max_fall_rate,
+        "max_fall_rate": max_fall_rate,
+    }
 
 
 @dataclass

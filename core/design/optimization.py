@@ -18,7 +18,7 @@ import numpy as np
 from legforge.api.errors import UserError, given
 from legforge.api.registry import get_registry
 from legforge.config.schema import Experiment
-from legforge.design.generation import EvaluatorSetup, designs_per_batch, split
+from legforge.design.generation import EvaluatorSetup, designs_per_batch, split, walks_summary
 from legforge.design.pareto import cost_vector, hypervolume, non_dominated
 from legforge.design.verdict import runners_up, verdict, verify_seeds
 from legforge.learn.policy import resolve
@@ -324,14 +324,14 @@ def _verdict(exp: Experiment, folder, workers, summary: dict, history: list[dict
         executor = _start(exp, replace(setup, experiment=data))
 
     def score(designs, seed):
-        return [r["cost"] for r in run_tasks(executor, [np.array(d) for d in designs], seed)]
+        return run_tasks(executor, [np.array(d) for d in designs], seed)
 
     try:
         return {
             "best_design": best,
             "nominal_design": nominal,
             "adaptation_updates": updates,
-            **verdict(score, best, nominal, others, seeds),
+            **verdict(score, best, nominal, others, seeds, exp.evaluation.max_fall_rate),
         }
     finally:
         if executor is not workers[0]:
@@ -368,6 +368,18 @@ def at_bounds(exp: Experiment, design) -> list[dict]:
                 key = "choices" if d.choices else bound  # what widens the box there
                 edges.append({"name": name, "bound": bound, "value": value, "key": key})
     return edges
+
+
+def fall_gate(exp: Experiment, best: dict, nominal: dict) -> dict:
+    """The fall gate on the search's own seed: the best's and the nominal design's shares
+    of scoring episodes that ended in a fall (None in a record made before they were
+    counted), and whether both stay within ``evaluation.max_fall_rate``."""
+    gate = exp.evaluation.max_fall_rate
+    rates = {
+        k: walks_summary([r], gate)["fall_rate"] for k, r in (("best", best), ("nominal", nominal))
+    }
+    walks = all(rate is None or rate <= gate for rate in rates.values())
+    return {**rates, "max_fall_rate": gate, "walks": walks}
 
 
 def _summary(exp: Experiment, folder, executor, history, policy, constraints=None) -> dict:
@@ -408,6 +420,7 @@ def _summary(exp: Experiment, folder, executor, history, policy, constraints=Non
         },
     }
     summary["at_bounds"] = at_bounds(exp, best["design"])
+    summary["falls"] = fall_gate(exp, best, nominal)
     if constraints:
         summary["constraints"] = constraints.binding(best["design"])
         summary["nominal_feasible"] = constraints.feasible(nominal_design)

@@ -112,6 +112,16 @@ def plot_costmap(
         if costmap.get("margins")
         else region,
     )
+    fallen = _not_walking(costmap)
+    if fallen:
+        ax.scatter(
+            *zip(*fallen, strict=True),
+            s=60,
+            marker="x",
+            c="r",
+            lw=1.2,
+            label="the policy does not walk",
+        )
     if evaluations:
         pts = np.array([r["design"] for r in evaluations])
         ax.scatter(pts[:, 0], pts[:, 1], s=10, c="w", edgecolors="k", lw=0.3, label="evaluated")
@@ -125,6 +135,20 @@ def plot_costmap(
     ax.set_ylabel(costmap["names"][1])
     ax.legend(loc="upper right", fontsize=8)
     return _save(fig, path)
+
+
+def _not_walking(costmap: dict) -> list[tuple[float, float]]:
+    """The cells of a map whose scoring fell in more than ``max_fall_rate`` of its episodes."""
+    gate = costmap.get("max_fall_rate")
+    (x, y), rates = costmap["axes"], costmap.get("fall_rates")
+    if gate is None or rates is None:
+        return []
+    return [
+        (x[i], y[j])
+        for j, row in enumerate(rates)
+        for i, rate in enumerate(row)
+        if rate is not None and rate > gate
+    ]
 
 
 def plot_designs(evaluations, names, best, nominal, path: Path, region=None, infeasible=()):

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from legforge.api import to_unit
-from legforge.design.generation import WORST_COST
+from legforge.design.generation import WORST_COST, walks_summary
 
 SEED_OFFSET = 10_000  # verification seeds: seed + 10_000 + 2k (a scoring uses seed and seed + 1)
 DISTINCT = 0.1  # a runner-up lies at least this far from the best in some coordinate of the
@@ -68,13 +68,23 @@ def interval(values: np.ndarray) -> tuple[float, float, float]:
     return mean, mean - half, mean + half
 
 
-def verdict(score, best, nominal, others: list[list], seeds: list[int]) -> dict:
-    """``score(designs, seed) -> costs`` on each seed; the paired comparisons."""
+def verdict(
+    score, best, nominal, others: list[list], seeds: list[int], max_fall_rate: float = 1.0
+) -> dict:
+    """``score(designs, seed)`` on each seed: each design's result (``cost`` and ``metrics``
+    with its falls, as a generation's evaluator gives) or its cost alone; the paired
+    comparisons. The fall gate: where the best or the nominal design falls in more than
+    ``max_fall_rate`` of its episodes (over all seeds), the policy does not walk there and
+    the improvement is never established."""
     designs = [list(best), list(nominal), *others]
-    costs = np.array([score(designs, seed) for seed in seeds]).T  # (designs, seeds)
+    results = [[_result(r) for r in score(designs, seed)] for seed in seeds]
+    per_design = list(zip(*results, strict=True))  # (designs,) of (seeds,) results
+    costs = np.array([[r["cost"] for r in rs] for rs in per_design])  # (designs, seeds)
+    gates = [walks_summary(rs, max_fall_rate) for rs in per_design]
     lost = bool((costs >= WORST_COST).any())
     improvement = 100.0 * (costs[1] - costs[0]) / costs[1]
     mean, low, high = interval(improvement)
+    walks = all(g["walks"] is not False for g in gates[:2])
     out = {
         "seeds": seeds,
         "best_costs": costs[0].tolist(),
@@ -82,11 +92,14 @@ def verdict(score, best, nominal, others: list[list], seeds: list[int]) -> dict:
         "best_mean": float(costs[0].mean()),
         "nominal_mean": float(costs[1].mean()),
         "improvement_percent": {"mean": mean, "low": low, "high": high},
-        "established": bool(low > 0) and not lost,
+        "established": bool(low > 0) and not lost and walks,
         "unscored": lost,  # a verification rollout diverged: its seed's figures are the worst
+        "fall_rates": {"best": gates[0]["fall_rate"], "nominal": gates[1]["fall_rate"]},
+        "max_fall_rate": max_fall_rate,
+        "walks": walks,
         "runners_up": [],
     }
-    for design, c in zip(others, costs[2:], strict=True):
+    for design, c, gate in zip(others, costs[2:], gates[2:], strict=True):
         m, lo, hi = interval(c - costs[0])
         out["runners_up"].append(
             {
@@ -94,7 +107,13 @@ def verdict(score, best, nominal, others: list[list], seeds: list[int]) -> dict:
                 "costs": c.tolist(),
                 "mean": float(c.mean()),
                 "more_than_best": {"mean": m, "low": lo, "high": hi},
-                "separable": bool(lo > 0),
+                "separable": bool(lo > 0) and walks and gate["walks"] is not False,
+                "fall_rate": gate["fall_rate"],
             }
         )
     return out
+
+
+def _result(r) -> dict:
+    """A scorer's answer for one design as a result: a bare cost has no falls counted."""
+    return r if isinstance(r, dict) else {"cost": float(r), "metrics": {}}

@@ -118,11 +118,12 @@ def _pair_verdict(exp: Experiment, designs: dict, checkpoints: dict, fresh: list
 
     def score(cells, seed):  # each design with its own controller, on the same seed
         return [
-            scorers[label].evaluate([np.array(d)], seed)[0]["cost"]
+            scorers[label].evaluate([np.array(d)], seed)[0]
             for label, d in zip(designs, cells, strict=True)
         ]
 
-    result = verdict(score, designs["best"], designs["nominal"], [], fresh)
+    gate = exp.evaluation.max_fall_rate
+    result = verdict(score, designs["best"], designs["nominal"], [], fresh, gate)
     result.pop("runners_up")
     return result
 
