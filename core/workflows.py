@@ -469,6 +469,33 @@ def reproduce(
     return {**result, "table": table(result), "out": str(root)}
 
 
+def paper_comparison(
+    directory: str | Path,
+    out: str | Path = "~/legforge-runs/paper",
+    *,
+    reference: str | Path,
+    causes: str | Path | None = None,
+) -> dict:
+    """``legforge reproduce DIR --report``: the paper's optimum and gain beside ours for every
+    file of ``directory``, from the matrix's folders under ``out`` (legforge.design.comparison);
+    writes ``comparison.json`` and ``comparison.md`` there and returns them (``table``)."""
+    from legforge.design.comparison import comparison, table
+
+    root = Path(out).expanduser()
+    if not root.is_dir():
+        raise UserError(
+            f"{given('out', root)}: no such folder; give the folder `legforge reproduce` wrote "
+            "its runs/ and maps/ in."
+        )
+    result = comparison(
+        Path(directory), root, Path(reference).expanduser(), causes and Path(causes)
+    )
+    text = table(result)
+    RunFolder(root).write_json("comparison.json", result)
+    (root / "comparison.md").write_text(text)
+    return {**result, "table": text, "out": str(root)}
+
+
 def bench(kind: str, *args, **kwargs) -> dict:
     """``legforge bench KIND``: the benchmark of that kind (``env``, ``train``, ``optimize``,
     ``executors``, ``learn``, ``numerics``) with its arguments (``legforge.bench``)."""
@@ -504,6 +531,7 @@ __all__ = [
     "export_design",
     "load_experiment",
     "optimize",
+    "paper_comparison",
     "plugins",
     "policies",
     "render",

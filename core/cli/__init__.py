@@ -157,16 +157,48 @@ def _print_description(info: dict) -> None:
     for leg, d in info["legs"].items():
         legs.add_row(leg, *(f"{d[k]:.3f}" for k in keys))
     console.print(legs)
-    joints = Table("joint", "torque limit N m", "speed limit rad/s", "gear", "armature kg m^2")
+    joints = Table(
+        "joint", "torque limit N m", "stance torque N m", "speed limit rad/s", "gear",
+        "armature kg m^2",
+    )  # fmt: skip
     for name, d in info["joints"].items():
         joints.add_row(
             name,
             f"{d['torque_limit_nm']:.1f}",
+            f"{d['stance_torque_nm']:+.1f}",
             f"{d['speed_limit_rad_s']:.2f}",
             f"{d['gear']:.2f}",
             f"{d['armature']:.5f}",
         )
     console.print(joints)
+    _print_corners(info.get("corners") or [])
+
+
+def _print_corners(corners: list[dict]) -> None:
+    """The design box's corners, each judged by the stance_torque constraint."""
+    if not corners:
+        return
+    names = list(corners[0]["design"])
+    table = Table(
+        *names, "stance torque / peak", "most loaded", "stands",
+        title="the design box's corners (static torque holding the nominal stance)",
+    )  # fmt: skip
+    for c in corners:
+        table.add_row(
+            *(f"{v:g}" for v in c["design"].values()),
+            f"{c['stance_torque_share']:.2f}",
+            c["joint"],
+            "yes" if c["stands"] else "[red]no[/]",
+        )
+    console.print(table)
+    cannot = sum(not c["stands"] for c in corners)
+    if cannot:
+        console.print(
+            f"{cannot} of {len(corners)} corners cannot hold the stance (a joint needs more than "
+            "its peak torque); constraints: [{type: stance_torque, max: 1}] keeps a search off "
+            "them",
+            highlight=False,
+        )
 
 
 bench_app = typer.Typer(help="Benchmarks (medians of repeats, ratios from the same run).")

@@ -33,6 +33,17 @@ def reproduce(
         "the designs as each file does; in runs/<stem>-quick.",
     ),
     dry_run: bool = typer.Option(False, "--list", help="List the jobs and what is done; run none."),
+    report: bool = typer.Option(
+        False,
+        "--report",
+        help="Run nothing: the paper's tables beside ours, one row per file, from the folders "
+        "under --out (comparison.md, comparison.json).",
+    ),
+    reference: Path = typer.Option(
+        Path("paper/paper-results.yaml"),
+        help="With --report: the paper's results (its Tables I-III); causes.yaml beside it "
+        "gives the measured causes of disagreements.",
+    ),
 ):
     """Run every file of a folder (cost maps per terrain, every optimisation), skipping what
     is finished and resuming what was killed; writes reproduce.md and reproduce.json."""
@@ -42,6 +53,14 @@ def reproduce(
         state = "done" if done else "running"
         console.print(f"[{i + 1}/{total}] {job.kind} {job.name}: {state}", highlight=False)
 
+    if report:
+        try:
+            result = workflows.paper_comparison(directory, out, reference=reference)
+        except UserError as exc:
+            fail(exc)
+        console.print(result["table"], highlight=False)
+        console.print(f"comparison in {result['out']} (comparison.md, comparison.json)")
+        return
     try:
         result = workflows.reproduce(
             directory,

@@ -106,7 +106,46 @@ def described(bot, dims, values: dict) -> dict:
     foot_radius = float(model.geom_size[model.geom(bot.legs[0].foot_geom).id, 0])
     geometry = LegGeometry.from_models([model], bot.legs)
     height = float(geometry.standing_height(pose, foot_radius)[0])
-    return {
+    from legforge.sim.constraints import stance_torques
+
+    out = {
         "design": dict(zip([d.name for d in dims], design.tolist(), strict=True)),
         **describe(model, bot, standing_height_m=height),
     }
+    for name, torque in zip(out["joints"], stance_torques(model, bot, height), strict=True):
+        out["joints"][name]["stance_torque_nm"] = float(torque)
+    out["corners"] = stance_at_corners(factory)
+    return out
+
+
+MAX_CORNERS = 64  # a design space of up to 6 dimensions has its corners described
+
+
+def stance_at_corners(factory: ModelFactory, registry=None) -> list[dict]:
+    """Each corner of the design box (catalogues: their first and last choices) judged by
+    the ``stance_torque`` constraint: the static torque holding the nominal stance at the
+    most loaded joint as a share of its peak torque; above 1 the robot cannot stand there."""
+    import itertools
+
+    import numpy as np
+
+    from legforge.sim.constraints import build
+
+    registry = registry or get_registry()
+    if "stance_torque" not in registry.kinds["constraints"] or 2 ** len(factory.dims) > MAX_CORNERS:
+        return []
+    check = registry.build("constraints", {"type": "stance_torque", "max": 1.0})
+    corners = []
+    for corner in itertools.product(*((d.low, d.high) for d in factory.dims)):
+        built = build(factory, np.array(corner, float))
+        share = check.value(built)
+        joint = int(np.argmax(np.abs(built.stance_torque_nm) / built.torque_limit_nm))
+        corners.append(
+            {
+                "design": {d.name: float(v) for d, v in zip(factory.dims, corner, strict=True)},
+                "stance_torque_share": share,
+                "joint": factory.robot.joint_names[joint],
+                "stands": share <= 1.0,
+            }
+        )
+    return corners

@@ -15,7 +15,7 @@ from legforge.sim.factory import ModelFactory, describe
 from legforge.sim.gait import LegGeometry
 from legforge.sim.terrain_field import TerrainField
 
-from ..conftest import run_cli
+from ..conftest import EXAMPLES, run_cli
 
 
 def factory(robot="custom_quadruped", terrain="flat", difficulty=0.5, seed=0):
@@ -435,6 +435,23 @@ def test_describe_cli_json():
     r = run_cli("describe", "custom_quadruped", "--set", "shank_length_scale=2")
     assert r.returncode == 2 and "outside its bounds [0.6, 1.4]" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_describe_says_which_corners_of_the_box_can_stand():
+    """The widened 4-D box: a knee at gear 3 peaks at 3 x 10 N m, and still holds the stance
+    at every corner, nearest its limit with the longest shank."""
+    path = EXAMPLES / "train_reptile_4d_wide.yaml"
+    r = run_cli("describe", path, "--set", "knee_gear_ratio=3", "--json")
+    assert r.returncode == 0, r.stderr
+    info = json.loads(r.stdout)
+    assert info["joints"]["LF_KFE"]["torque_limit_nm"] == pytest.approx(30.0)
+    knee = info["joints"]["LF_KFE"]["stance_torque_nm"]
+    assert 5.0 < abs(knee) < 30.0  # it holds the stance, with a margin
+    corners = info["corners"]
+    assert len(corners) == 16 and all(c["stands"] for c in corners)
+    worst = max(corners, key=lambda c: c["stance_torque_share"])
+    assert worst["design"]["knee_gear_ratio"] == 3.0 and worst["joint"].endswith("KFE")
+    assert worst["design"]["shank_length_scale"] == 1.4  # the longest lever on the weakest knee
 
 
 def test_bench_env_cli_json():
