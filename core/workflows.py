@@ -257,6 +257,42 @@ def verify(
     )
 
 
+def sensitivity(
+    run: str | Path,
+    *,
+    vary: list[str] | None = None,
+    standard: bool = True,
+    out: str | Path | None = None,
+    seeds: int | None = None,
+    updates: int | None = None,
+    objective: str | None = None,
+    grid: int = 5,
+    step: float = 0.05,
+    progress=None,
+) -> dict:
+    """``legforge sensitivity``: the run's (or cost map's) best, nominal and runner-up
+    designs and the best's neighbours (a map: a ``grid`` x ``grid`` grid) rescored under
+    each changed assumption (the standard set, unless ``standard`` is False, and ``vary``:
+    ``KEY=V1,V2`` options) on fresh seeds; ``sensitivity.json``'s contents, with the
+    tornado chart (``chart``), written to ``out`` (default: the run's folder).
+    ``progress(done, total, record)`` after each assumption."""
+    from legforge.design.sensitivity import parse_vary, standard_set, subject
+    from legforge.design.sensitivity import sensitivity as rescore
+
+    folder = Path(run).expanduser()
+    chosen = parse_vary(vary or [])
+    if standard:
+        exp = subject(folder, seeds=seeds, updates=updates, objective=objective, grid=grid).exp
+        chosen = standard_set(exp) + chosen
+    if not chosen:
+        raise UserError("sensitivity: no assumption to vary; drop --no-standard or add --vary.")
+    where = Path(out).expanduser() if out else folder
+    return rescore(
+        folder, chosen, where, progress, seeds=seeds, updates=updates, objective=objective,
+        grid=grid, step=step,
+    )  # fmt: skip
+
+
 def export_design(run: str | Path, out: str | Path, design: str = "best") -> dict:
     """``legforge export-design``: the run's ``best`` (or ``nominal``) robot written to
     ``out`` as a standalone MJCF file; returns the design's values by name."""
@@ -538,6 +574,7 @@ __all__ = [
     "report",
     "reproduce",
     "schema",
+    "sensitivity",
     "terrain",
     "train",
     "validate",

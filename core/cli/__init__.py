@@ -231,7 +231,7 @@ def experiment_file(file: Path):
 
 def _register() -> None:
     """Import the modules whose commands hang on ``app`` (kept apart to stay short)."""
-    from legforge.cli import bench, design, learning, policies, reproduce  # noqa: F401
+    from legforge.cli import bench, design, learning, policies, reproduce, sensitivity  # noqa: F401
 
 
 def main() -> None:

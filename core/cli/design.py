@@ -268,6 +268,10 @@ def report(
         _print_verify(result["verify"])
     for pair in result["verify_pairs"]:
         _print_verify(pair)
+    if result.get("sensitivity"):
+        from legforge.cli.sensitivity import print_sensitivity
+
+        print_sensitivity(result["sensitivity"])
     _print_provenance(result["provenance"])
     console.print(f"plots: {', '.join(result['plots'])}")
 

@@ -93,3 +93,43 @@ class OptimizeView(_View):
                 str(i), *(f"{v:.3f}" for v in r["design"]), f"{r['cost']:.4g}", str(r["generation"])
             )
         self.live.update(table)
+
+
+def sensitivity_row(r: dict) -> list[str]:
+    """One assumption as the sensitivity table and its plain lines say it."""
+    imp = r["improvement_percent"]
+    gain = f"{imp['mean']:.1f}%" + (
+        f" [{imp['low']:.1f}, {imp['high']:.1f}]" if imp.get("low") == imp.get("low") else ""
+    )
+    up = r.get("runner_up")
+    runner = "-" if up is None else ("ahead" if up["separable"] else "not separable")
+    where = ", ".join(f"{v:.3g}" for v in r["optimum"]["design"])
+    moved = "stays" if r["optimum"]["is_best"] else f"moves to ({where})"
+    verdict = "holds" if r.get("established") else "not established"
+    if r.get("walks") is False:
+        verdict = "the policy does not walk here"
+    return [r["label"], gain, verdict, runner, moved, f"{r['wall_s']:.0f} s"]
+
+
+SENSITIVITY_COLUMNS = (
+    "assumption", "best vs nominal", "verdict", "vs runner-up", "optimum", "time",
+)  # fmt: skip
+
+
+class SensitivityView(_View):
+    """The assumptions scored so far, one row each, and how many are left."""
+
+    def __init__(self, console):
+        super().__init__(console)
+        self.rows: list[list[str]] = []
+
+    def update(self, done: int, total: int, record: dict) -> None:
+        row = sensitivity_row(record)
+        self.rows.append(row)
+        if self.live is None:
+            self.console.print(f"[{done}/{total}] " + "  ".join(row), highlight=False)
+            return
+        table = Table(*SENSITIVITY_COLUMNS, title=f"legforge sensitivity: {done}/{total}")
+        for r in self.rows:
+            table.add_row(*r)
+        self.live.update(table)

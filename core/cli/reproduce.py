@@ -49,33 +49,13 @@ def reproduce(
     is finished and resuming what was killed; writes reproduce.md and reproduce.json."""
     from legforge import workflows
 
-    def progress(i, total, job, done):
-        state = "done" if done else "running"
-        console.print(f"[{i + 1}/{total}] {job.kind} {job.name}: {state}", highlight=False)
-
     if report:
-        try:
-            result = workflows.paper_comparison(directory, out, reference=reference)
-        except UserError as exc:
-            fail(exc)
-        console.print(result["table"], highlight=False)
-        console.print(f"comparison in {result['out']} (comparison.md, comparison.json)")
-        return
+        return _report(directory, out, reference)
     try:
         result = workflows.reproduce(
-            directory,
-            out,
-            budget=budget,
-            seeds=seeds,
-            grid=grid,
-            only=only,
-            maps=maps,
-            runs=runs,
-            unadapted=unadapted,
-            quick=quick,
-            dry_run=dry_run,
-            progress=progress,
-        )
+            directory, out, budget=budget, seeds=seeds, grid=grid, only=only, maps=maps,
+            runs=runs, unadapted=unadapted, quick=quick, dry_run=dry_run, progress=_progress,
+        )  # fmt: skip
     except UserError as exc:
         fail(exc)
     if dry_run:
@@ -84,6 +64,23 @@ def reproduce(
         return
     console.print(result["table"], highlight=False)
     console.print(f"table and results in {out.expanduser()} (reproduce.md, reproduce.json)")
+
+
+def _progress(i: int, total: int, job, done: bool) -> None:
+    state = "done" if done else "running"
+    console.print(f"[{i + 1}/{total}] {job.kind} {job.name}: {state}", highlight=False)
+
+
+def _report(directory: Path, out: Path, reference: Path) -> None:
+    """``--report``: the paper's tables beside ours, printed and written under ``out``."""
+    from legforge import workflows
+
+    try:
+        result = workflows.paper_comparison(directory, out, reference=reference)
+    except UserError as exc:
+        fail(exc)
+    console.print(result["table"], highlight=False)
+    console.print(f"comparison in {result['out']} (comparison.md, comparison.json)")
 
 
 def _state(job: dict) -> str:

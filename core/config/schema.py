@@ -10,7 +10,7 @@ from __future__ import annotations
 from functools import lru_cache
 from typing import Annotated, Any, ClassVar, Literal, Union
 
-from pydantic import BaseModel, Field, create_model, model_validator
+from pydantic import BaseModel, Field, create_model, field_validator, model_validator
 
 from legforge.api import DEFAULT_BACKEND
 from legforge.api.registry import Registry, get_registry
@@ -144,6 +144,12 @@ class EvaluationConfig(Section):
         "two to four times faster, REPRODUCTION.md) is checked here under the paper's "
         "adaptation: verify_updates: 5.",
     )
+    foot_friction: tuple[float, float] = Field(
+        (0.5, 1.25),
+        description="Foot friction range a scoring's environments draw from (8 levels, as "
+        "training draws from 0.5 to 1.25): an assumption about the ground that `legforge "
+        "sensitivity` varies; adaptation and scoring both meet it.",
+    )
     max_fall_rate: float = Field(
         0.10,
         ge=0,
@@ -153,6 +159,13 @@ class EvaluationConfig(Section):
         "the next) marks the design as one the policy does not walk, and a verdict over such a "
         "design is never established: its cost says more about the controller than the design.",
     )
+
+    @field_validator("foot_friction")
+    @classmethod
+    def _friction_range(cls, value: tuple[float, float]) -> tuple[float, float]:
+        if not 0 < value[0] <= value[1]:
+            raise ValueError(f"give [low, high] with 0 < low <= high, not {list(value)}")
+        return value
 
 
 class CompareConfig(Section):

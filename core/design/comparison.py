@@ -249,7 +249,7 @@ def table(result: dict) -> str:
         f"{near:g} x nominal of the paper's in every coordinate; {c['without_paper']} have "
         f"no numbers in the paper, {c['not_run']} not run.",
         "",
-        "| experiment | paper: optimum | paper: gain | ours: optimum | ours: gain, fresh seeds "
+        "| experiment | paper: optimum | paper: gain | ours: optimum | ours: gain [95%] "
         "| own controller | falls | side | near | source | cause |",
         "| --- | --- | ---: | --- | --- | --- | --- | :-: | :-: | --- | --- |",
     ]

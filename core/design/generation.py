@@ -89,53 +89,53 @@ class GenerationEvaluator:
             nthread=self.nthread,
             backend=self.exp.backend,
             environment=self.exp.environment,
+            friction_range=e.foot_friction,
         )
         learners = make_learners(env, count, self.weights, self.exp.training, a, self.device)
         stats = adapt_candidates(self.algorithm, env, learners, a.updates, seed, timing, a.batched)
         adapt_rewards = np.array([[s.mean_reward for s in per] for per in stats])
         signals = self._score(env, learners, e.steps, n, seed, timing)
-        results = []
         wall = time.perf_counter() - t_start
+        shares = {"sim": timing.sim_s, "policy": timing.policy_s, "update": timing.update_s}
+        shares = {k: t / count for k, t in shares.items()}
+        results = []
         for c, design in enumerate(designs):
             part = {k: v[:, c * n : (c + 1) * n] for k, v in signals.items() if v.ndim > 1}
             part["total_mass_kg"] = signals["total_mass_kg"][0, c * n : (c + 1) * n]
-            diverged = int(part.pop("diverged").sum())
-            falls, episodes = fall_count(part.pop("ended"), part["fell"])
-            costs = {name: float(np.mean(obj(part))) for name, obj in self.objectives.items()}
-            cost, reason = next(iter(costs.values())), None
-            if diverged:  # the rollout it was scored on is not the design's: never trust it
-                cost = WORST_COST
-                reason = f"{diverged} simulation steps diverged while scoring (reset)"
-            elif not np.isfinite(cost):
-                cost, reason = WORST_COST, "the objective was not finite"
-            costs = {k: v if np.isfinite(v) else None for k, v in costs.items()}
-            results.append(
-                {
-                    "design": design.tolist(),
-                    "cost": cost,
-                    "costs": costs,
-                    "reason": reason,
-                    "walks": falls <= self.exp.evaluation.max_fall_rate * episodes,
-                    "metrics": {
-                        "vel_error_mps": float(part["vel_error_mps"].mean()),
-                        "yaw_rate_error_rad_s": float(part["yaw_rate_error_rad_s"].mean()),
-                        "mean_torque_nm": float(np.abs(part["joint_torque_nm"]).mean()),
-                        "mech_power_w": float(part["mech_power_w"].mean()),
-                        "falls": falls,
-                        "episodes": episodes,
-                        "fall_rate": falls / episodes,
-                        "adaptation_reward": adapt_rewards[c].tolist(),
-                        "total_mass_kg": float(part["total_mass_kg"][0]),
-                    },
-                    "wall_s": wall / count,
-                    "timing_s": {
-                        "sim": timing.sim_s / count,
-                        "policy": timing.policy_s / count,
-                        "update": timing.update_s / count,
-                    },
-                }
-            )
+            results.append(self._result(design, part, adapt_rewards[c], wall / count, shares))
         return results
+
+    def _result(self, design, part: dict, adapt_rewards, wall_s: float, timing_s: dict) -> dict:
+        """One candidate's evaluation line from its environments' signals ``(steps, n)``."""
+        diverged = int(part.pop("diverged").sum())
+        falls, episodes = fall_count(part.pop("ended"), part["fell"])
+        costs = {name: float(np.mean(obj(part))) for name, obj in self.objectives.items()}
+        cost, reason = next(iter(costs.values())), None
+        if diverged:  # the rollout it was scored on is not the design's: never trust it
+            cost = WORST_COST
+            reason = f"{diverged} simulation steps diverged while scoring (reset)"
+        elif not np.isfinite(cost):
+            cost, reason = WORST_COST, "the objective was not finite"
+        return {
+            "design": design.tolist(),
+            "cost": cost,
+            "costs": {k: v if np.isfinite(v) else None for k, v in costs.items()},
+            "reason": reason,
+            "walks": falls <= self.exp.evaluation.max_fall_rate * episodes,
+            "metrics": {
+                "vel_error_mps": float(part["vel_error_mps"].mean()),
+                "yaw_rate_error_rad_s": float(part["yaw_rate_error_rad_s"].mean()),
+                "mean_torque_nm": float(np.abs(part["joint_torque_nm"]).mean()),
+                "mech_power_w": float(part["mech_power_w"].mean()),
+                "falls": falls,
+                "episodes": episodes,
+                "fall_rate": falls / episodes,
+                "adaptation_reward": adapt_rewards.tolist(),
+                "total_mass_kg": float(part["total_mass_kg"][0]),
+            },
+            "wall_s": wall_s,
+            "timing_s": timing_s,
+        }
 
     def _score(self, env, learners, steps, n, seed, timing) -> dict[str, np.ndarray]:
         """The adapted policies' mean actions from fresh resets; signals ``(steps, envs, ...)``."""

@@ -245,4 +245,5 @@ def report(run_dir: Path, costmap_dir: Path | None = None) -> dict:
         "plots": [str(p) for p in plots],
         "costmap": costmap,
         "provenance": folder.read_json("run.json", derived=True),
+        "sensitivity": folder.read_json("sensitivity.json", derived=True),
     }

@@ -132,8 +132,12 @@ def outside(trained_over: dict[str, tuple[float, float]], exp: Experiment) -> li
 # what a policy fixes, by section (None: every key); its robot's design space is the user's
 _FIXED = {"environment": None, "robot": None, "training": ("hidden_dims",)}
 # the physics step (the built-in robots' ``physics_step_s``) is the user's too: the policy
-# acts every 20 ms whatever it is, so a finer step scores the same controller more finely
-_OPEN = ("type", "design", "physics_step_s")
+# acts every 20 ms whatever it is, so a finer step scores the same controller more finely;
+# so are the motor assumptions, which `legforge sensitivity` varies under the same policy
+_OPEN = (
+    "type", "design", "physics_step_s",
+    "motor_torque_scale", "motor_speed_scale", "rotor_inertia_scale",
+)  # fmt: skip
 
 
 def simulated(policy: Policy, exp: Experiment | None = None, source: str = "the experiment"):

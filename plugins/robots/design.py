@@ -41,6 +41,7 @@ class _Stretch:
         self.length = float(np.linalg.norm(seg))
         self.u = seg / self.length
         self.new_tip = anchor + value * seg
+        self.mass_factor = value  # a uniform link: mass grows with length
 
     def point(self, p) -> np.ndarray:
         p = np.asarray(p, float)
@@ -60,8 +61,9 @@ class _Stretch:
         return abs(abs(float(np.asarray(axis) @ self.u)) - 1.0) < 1e-6
 
     def inertia(self, body) -> None:
-        """Mass, centre of mass and inertia of an explicit inertial, stretched at constant
-        density: mass x value, second moments ``value * S M S^T``."""
+        """Mass, centre of mass and inertia of an explicit inertial, stretched: mass x
+        ``mass_factor``, second moments ``mass_factor * S M S^T`` (the mass spread along the
+        stretched link as before)."""
         if body.fullinertia[0] == body.fullinertia[0]:  # given as a full matrix
             xx, yy, zz, xy, xz, yz = body.fullinertia
             inertia = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
@@ -70,21 +72,24 @@ class _Stretch:
             inertia = rot @ np.diag(body.inertia) @ rot.T
         moments = 0.5 * np.trace(inertia) * np.eye(3) - inertia
         stretch = np.eye(3) + (self.value - 1.0) * np.outer(self.u, self.u)
-        moments = self.value * stretch @ moments @ stretch.T
+        moments = self.mass_factor * stretch @ moments @ stretch.T
         inertia = np.trace(moments) * np.eye(3) - moments
         values, vectors = np.linalg.eigh(inertia)
         if np.linalg.det(vectors) < 0:
             vectors[:, 0] = -vectors[:, 0]
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, vectors.reshape(-1))
-        body.mass = body.mass * self.value
+        body.mass = body.mass * self.mass_factor
         body.ipos = self.point(body.ipos)
         body.fullinertia = [np.nan, 0, 0, 0, 0, 0]
         body.inertia, body.iquat = values, quat
 
 
-def stretch_link(spec: mujoco.MjSpec, leg: Leg, link: str, value: float) -> None:
-    """Stretch ``leg``'s ``link`` (thigh or shank) by ``value`` in ``spec``."""
+def stretch_link(
+    spec: mujoco.MjSpec, leg: Leg, link: str, value: float, mass_exponent: float = 1.0
+) -> None:
+    """Stretch ``leg``'s ``link`` (thigh or shank) by ``value`` in ``spec``; its mass grows
+    as ``value ** mass_exponent``."""
     owner = spec.body(leg.thigh_body if link == "thigh" else leg.shank_body)
     child = spec.body(leg.shank_body if link == "thigh" else leg.foot_body)
     anchor = np.array(spec.joint(leg.joints[1 if link == "thigh" else 2]).pos, float)
@@ -96,6 +101,7 @@ def stretch_link(spec: mujoco.MjSpec, leg: Leg, link: str, value: float) -> None
     foot = spec.geom(leg.foot_geom)
     keep = float(foot.size[0]) if link == "shank" else 0.0
     stretch = _Stretch(anchor, np.asarray(child.pos, float) + child_joint, value, keep)
+    stretch.mass_factor = value**mass_exponent
     child.pos = stretch.new_tip - child_joint
     for geom in owner.geoms:
         _stretch_geom(geom, stretch)
@@ -120,10 +126,24 @@ def _stretch_geom(geom, stretch: _Stretch) -> None:
                 s * stretch.value if stretch.parallel(rot[:, k]) else s
                 for k, s in enumerate(geom.size)
             ]
-    geom.mass = geom.mass * stretch.value  # a uniform link: mass grows with length (nan: density)
+    if geom.mass == geom.mass:
+        geom.mass = geom.mass * stretch.mass_factor
+    else:  # mass from density: the stretched volume gives value x mass, the density the rest
+        geom.density = geom.density * stretch.mass_factor / stretch.value
 
 
-class LinkLengthConfig(DesignParameterConfig):
+class LengthScaleConfig(DesignParameterConfig):
+    mass_exponent: float = Field(
+        1.0,
+        ge=0,
+        description="A stretched link's mass grows as the scale to this power: 1, a uniform "
+        "link (our model: a tube of the same wall); 0, a mass that stays (drives and "
+        "electronics); 2, a link that thickens as it lengthens. Its inertia follows at the "
+        "same density. An assumption `legforge sensitivity` varies.",
+    )
+
+
+class LinkLengthConfig(LengthScaleConfig):
     links: list[Literal["thigh", "shank"]] = Field(
         ["thigh", "shank"],
         min_length=1,
@@ -158,14 +178,14 @@ class LinkLengthScale(DesignParameter):
     def apply(self, spec: mujoco.MjSpec, robot: Robot, value: float) -> None:
         for leg in robot.legs:
             for link in self.groups:
-                stretch_link(spec, leg, link, value)
+                stretch_link(spec, leg, link, value, self.config.mass_exponent)
 
 
 class ThighLengthScale(LinkLengthScale):
     """Thigh length (hip flexion to knee joint) times this scale; thigh mass scales with it."""
 
     name = "thigh_length_scale"
-    Config = DesignParameterConfig
+    Config = LengthScaleConfig
     links = ("thigh",)
 
 
@@ -173,7 +193,7 @@ class ShankLengthScale(LinkLengthScale):
     """Shank length (knee joint to foot centre) times this scale; shank mass scales with it."""
 
     name = "shank_length_scale"
-    Config = DesignParameterConfig
+    Config = LengthScaleConfig
     links = ("shank",)
 
 

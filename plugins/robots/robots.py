@@ -6,6 +6,7 @@ figures, Vitruvio); each number says where it comes from.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import ClassVar, Literal
 
 import mujoco
@@ -116,6 +117,22 @@ class QuadrupedConfig(PluginConfig):
     kd_nms_rad: float | None = Field(
         None, ge=0, description="Joint damping, N m s/rad; unset: the robot's own figure."
     )
+    motor_torque_scale: float = Field(
+        1.0,
+        gt=0,
+        description="The motors' peak and saturation torques times this: an assumption about "
+        "the drive (the paper's actuator network is not public), for checking how far an "
+        "answer rests on it (`legforge sensitivity`); a policy scores under any value.",
+    )
+    motor_speed_scale: float = Field(
+        1.0, gt=0, description="The motors' speed limit times this (an assumption, as above)."
+    )
+    rotor_inertia_scale: float = Field(
+        1.0,
+        gt=0,
+        description="The rotors' inertia times this, so the reflected inertia (armature) at "
+        "every gear too (an assumption: the rotor inertia is not published).",
+    )
     physics_step_s: float = Field(
         PHYSICS_STEP_S,
         gt=0,
@@ -147,7 +164,19 @@ class QuadrupedRobot(Robot):
     ground_conaffinity = GROUND_CONAFFINITY
 
     def build_spec(self):
-        return build_quadruped(self.figures, self.name, self.config.physics_step_s)
+        figures = replace(self.figures, motor=self.drive_motor())
+        return build_quadruped(figures, self.name, self.config.physics_step_s)
+
+    def drive_motor(self) -> Motor:
+        """The figures' motor under the config's assumptions (torque, speed, rotor scales)."""
+        m, c = self.figures.motor, self.config
+        return replace(
+            m,
+            peak_torque_nm=m.peak_torque_nm * c.motor_torque_scale,
+            saturation_torque_nm=m.saturation_torque_nm * c.motor_torque_scale,
+            max_speed_rad_s=m.max_speed_rad_s * c.motor_speed_scale,
+            rotor_inertia_kgm2=m.rotor_inertia_kgm2 * c.rotor_inertia_scale,
+        )
 
     def default_joint_pos(self) -> np.ndarray:
         return default_pose(self.figures)
@@ -170,7 +199,7 @@ class QuadrupedRobot(Robot):
 
     def motor(self, joint: str) -> tuple[Motor, float]:
         role = JOINT_ROLES[self.joint_names.index(joint) % 3]
-        return self.figures.motor, self.figures.gears[role.upper()]
+        return self.drive_motor(), self.figures.gears[role.upper()]
 
 
 class CustomQuadruped(QuadrupedRobot):
