@@ -210,7 +210,10 @@ class ExperimentBase(Section):
         None,
         description="The policy that scores designs: a shipped policy's name (legforge "
         "policies), a checkpoint or a run folder; left out or auto: the shipped meta-policy "
-        "whose robot, design space, ranges and terrains cover the experiment.",
+        "whose robot, design space, ranges and terrains cover the experiment; generator: no "
+        "policy, the fixed-gait baseline (the trajectory generator and inverse kinematics "
+        "alone, nothing adapts; set environment: {preset: stride} so that it strides at the "
+        "commanded velocity).",
     )
     environment: EnvironmentConfig = Field(
         default_factory=EnvironmentConfig,

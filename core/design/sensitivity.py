@@ -178,6 +178,17 @@ def subject(folder: Path, *, seeds=None, updates=None, objective=None, grid=5, s
         )
     exp, summary = _run(run, optimised=costmap is None)
     exp = _scored_under(run, exp, objective)
+    if costmap:  # the map's other objectives ride along, from the same rollouts
+        if exp.objective_names[0] not in costmap["objectives"]:
+            raise UserError(
+                f"{given('objective', exp.objective_names[0])}: the map at {run.path} scores "
+                f"{', '.join(costmap['objectives'])}."
+            )
+        names = [
+            exp.objective_names[0],
+            *(n for n in costmap["objectives"] if n not in exp.objective_names),
+        ]
+        exp = override(exp, {"objective": [{"type": n} for n in names]}, "the map's objectives")
     u = exp.evaluation.verify_updates if updates is None else updates
     u = exp.adaptation.updates if u is None else u
     exp = override(exp, {"adaptation": {"updates": u}}, ("updates", u))
@@ -289,9 +300,11 @@ def _score(subj: Subject, a: Assumption, exp: Experiment) -> dict:
     setup, _, exp = _setup(exp, subj.policy)
     executor = _start(exp, setup)
     try:
+        scored: list[list[dict]] = []
 
         def score(designs, seed):
-            return run_tasks(executor, [np.array(d) for d in designs], seed)
+            scored.append(run_tasks(executor, [np.array(d) for d in designs], seed))
+            return scored[-1]
 
         v = verdict(
             score, subj.best, subj.nominal, subj.others, subj.seeds, exp.evaluation.max_fall_rate
@@ -315,8 +328,26 @@ def _score(subj: Subject, a: Assumption, exp: Experiment) -> dict:
         "nominal_mean": v["nominal_mean"],
         "runner_up": v["runners_up"][0] if subj.runner_up else None,
         "optimum": {"design": designs[k], "mean": means[k], "is_best": k == 0},
+        "objectives": _per_objective(scored, exp.objective_names),
         "wall_s": time.perf_counter() - start,
     }
+
+
+def _per_objective(scored: list[list[dict]], names: list[str]) -> dict:
+    """Every objective's cheapest design among those scored (best, nominal, others) and its
+    gain over the nominal design (index 1), from the same rollouts, means over the seeds."""
+    out = {}
+    for name in names:
+        costs = np.array([[r["costs"].get(name) or np.nan for r in rs] for rs in scored])
+        means = np.nanmean(costs, axis=0)
+        k = int(np.nanargmin(means))
+        out[name] = {
+            "optimum": scored[0][k]["design"],
+            "mean": float(means[k]),
+            "nominal_mean": float(means[1]),
+            "improvement_percent": float(100.0 * (means[1] - means[k]) / means[1]),
+        }
+    return out
 
 
 def _summarise(subj: Subject, records: list[dict]) -> dict:

@@ -227,6 +227,11 @@ def _run(folder: RunFolder, optimised: bool = True) -> tuple[Experiment, dict]:
 
 def fine_tune_experiment(exp: Experiment, design: list[float], iterations: int) -> Experiment:
     """A specialised training at ``design`` from the run's policy, on the run's terrain."""
+    if exp.policy == "generator":
+        raise UserError(
+            "verify: the run was scored by the trajectory generator alone (policy: generator), "
+            "which has no controller to fine-tune; verify the learned run of the same file."
+        )
     tuned = with_algorithm(exp, "specialised")
     training = {
         "iterations": iterations,

@@ -53,7 +53,8 @@ def runs_batched(batched: bool | str, bf16: bool) -> bool:
 def make_learners(
     env: BatchEnv, count: int, weights: dict, training, adaptation, device: str = "cpu"
 ) -> list[Learner]:
-    """One PPO per candidate, each on its slice of ``env``, all starting from ``weights``."""
+    """One PPO per candidate, each on its slice of ``env``, all starting from ``weights``
+    (None: zero actions, the trajectory generator alone)."""
     n = env.num_envs // count
     learners = []
     for c in range(count):
@@ -64,7 +65,10 @@ def make_learners(
             adaptation.learning_rate,
             device,
         )
-        prepare(learner, weights, adaptation.learning_rate, adaptation.parameters)
+        if weights is None:  # the trajectory generator alone (policy: generator)
+            learner.zero_actions()
+        else:
+            prepare(learner, weights, adaptation.learning_rate, adaptation.parameters)
         learners.append(learner)
     return learners
 

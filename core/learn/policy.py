@@ -23,6 +23,7 @@ from legforge.config.training_type import DEFAULT_TRAINER
 from legforge.learn.checkpoints import load_checkpoint
 
 AUTO = "auto"  # policy: auto (or no policy:) takes the shipped meta-policy that fits
+GENERATOR = "generator"  # policy: generator scores with the trajectory generator alone
 
 
 @dataclass
@@ -53,6 +54,24 @@ class Policy:
     def trained_over(self) -> dict[str, tuple[float, float]]:
         """Each design parameter's trained range, ``{name: (low, high)}``."""
         return trained_over(self.payload["design_space"])
+
+
+@dataclass
+class GeneratorPolicy:
+    """The fixed-gait baseline (``policy: generator``): no learned policy, every design
+    walks the environment's trajectory generator and inverse kinematics alone (zero
+    actions), so nothing adapts; the answer a model-based optimiser with a planned motion
+    would give, beside the learned one."""
+
+    experiment: Experiment
+    path: str = GENERATOR
+    weights: None = None
+    algorithm_section: None = None
+    algorithm: None = None
+
+    @property
+    def trained_over(self) -> dict[str, tuple[float, float]]:
+        return {d.name: (d.low, d.high) for d in self.experiment.robot.design}
 
 
 def algorithm_section(training: dict) -> dict:
@@ -89,6 +108,10 @@ def resolve(exp: Experiment, name: str | None = None, source: str = "the experim
     ``(Policy, Experiment)``. Refuses a policy for another robot or design space, or
     trained over a narrower range, and a key that contradicts the policy."""
     name = name or exp.policy
+    if name == GENERATOR:  # nothing to fit or adapt: the experiment as the file gives it
+        fixed = {"adaptation": {"updates": 0}, "evaluation": {"verify_updates": 0}}
+        exp = override(exp, {**fixed, "policy": GENERATOR}, "policy generator (nothing adapts)")
+        return GeneratorPolicy(exp), exp
     if name in (None, AUTO):
         from legforge.learn.cards import auto_policy
 
