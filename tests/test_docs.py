@@ -52,3 +52,17 @@ def test_the_experiment_file_reference_is_the_schemas():
 
     text = (ROOT / "docs" / "experiment-files.md").read_text()
     assert text == markdown(experiment_model().model_json_schema())
+
+
+def test_every_document_the_code_cites_is_in_the_repository():
+    """A docstring or comment that names a Markdown document names one that is here (the
+    files a run writes, such as comparison.md, aside)."""
+    written = {"comparison.md", "reproduce.md"}
+    cited = {
+        m
+        for folder in ("core", "plugins")
+        for p in (ROOT / folder).rglob("*.py")
+        for m in re.findall(r"[A-Za-z0-9_./-]+\.md\b", p.read_text())
+    }
+    missing = sorted(c for c in cited - written if not (ROOT / c).exists())
+    assert not missing, missing

@@ -1,4 +1,4 @@
-"""The joint drives a physics backend runs at every physics step (DESIGN.md, Environment).
+"""The joint drives a physics backend runs at every physics step (docs/design.md, Environment).
 
 Each driven joint follows a PD law towards its target under a DC-motor torque-speed
 envelope (as IsaacLab's ``DCMotor``): less torque the faster the joint turns. The gains

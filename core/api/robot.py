@@ -46,7 +46,7 @@ LINKS = ("thigh", "shank")
 
 @dataclass(frozen=True)
 class Motor:
-    """The motor side of a joint drive; a gear g maps it to the joint (DESIGN.md, actuators)."""
+    """The motor side of a joint drive; a gear g maps it to the joint (docs/design.md)."""
 
     peak_torque_nm: float
     saturation_torque_nm: float

@@ -23,7 +23,7 @@ ENVIRONMENT_PRESETS: dict[str, dict[str, float | bool]] = {
         "yaw_tracking_k": 2.0,
         "stride": False,
     },
-    # ../shared/LEARNING-PILOT.md: finer frequency steps, larger residuals, kernels that pay
+    # docs/notes/learning-pilot.md: finer frequency steps, larger residuals, kernels that pay
     # 70% (not 87%) at 0.3 m/s error; 0.33 m/s after 5M samples where paper took 20M
     "sharp": {
         "frequency_scale_hz": 0.3,

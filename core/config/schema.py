@@ -83,7 +83,7 @@ class TrainingConfig(Section):
 
 
 class AdaptationConfig(Section):
-    """Fast adaptation of the meta-policy to one design (DESIGN.md, Design optimisation)."""
+    """Fast adaptation of the meta-policy to one design (docs/design.md, Design optimisation)."""
 
     updates: int = Field(
         5, ge=0, description="PPO updates U (0: score the policy as trained, no adaptation)."

@@ -1,4 +1,4 @@
-"""``legforge optimize``: the design optimisation loop (DESIGN.md, Design optimisation).
+"""``legforge optimize``: the design optimisation loop (docs/design.md, Design optimisation).
 
 Each generation: ask the optimiser for a population, score every candidate in one
 batch (adapt the meta-policy, roll it out, apply the objective), tell the optimiser,

@@ -1,4 +1,4 @@
-"""The policy's observation (DESIGN.md, Environment), privileged terms included.
+"""The policy's observation (docs/design.md, Environment), privileged terms included.
 
 Layout, per environment: command (3), base linear and angular velocity (3 + 3), gravity
 in the base frame (3), joint positions relative to the stance and scaled speeds

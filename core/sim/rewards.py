@@ -1,4 +1,4 @@
-"""The paper's reward (DESIGN.md, Environment): plain functions of named per-step signals.
+"""The paper's reward (docs/design.md, Environment): plain functions of named per-step signals.
 
 Every function takes arrays over environments and returns ``(num_envs,)``.
 """
@@ -26,7 +26,7 @@ def linear_tracking(cmd_xy, v_xy, k: float = 1.5):
 
 
 def yaw_tracking(cmd_wz, w_z, k: float = 2.0):
-    """``exp(-k (cmd - w)^2)``; the paper's k is 2.0 (it prints no square; DESIGN.md adds it)."""
+    """``exp(-k (cmd - w)^2)``; the paper's k is 2.0 (it prints no square: docs/design.md)."""
     return np.exp(-k * (cmd_wz - w_z) ** 2)
 
 

@@ -1,4 +1,4 @@
-"""Built-in costs (DESIGN.md, Design optimisation): plain functions of per-step signals.
+"""Built-in costs (docs/design.md, Design optimisation): plain functions of per-step signals.
 
 Each objective names the signals it reads (``signals``), from the vocabulary
 ``legforge.api.signals.SIGNALS`` (names, units, shapes): arrays ``(steps, num_envs, ...)``
@@ -15,7 +15,7 @@ from legforge import hookimpl
 from legforge.api import Objective, PluginConfig
 
 GRAVITY_MPS2 = 9.81
-TRADE_OFF_CLIP = 100.0  # DESIGN.md: w_t = min(exp(1.5 (e_v^2 + e_w^2)), 100)
+TRADE_OFF_CLIP = 100.0  # docs/design.md: w_t = min(exp(1.5 (e_v^2 + e_w^2)), 100)
 
 
 def tracking_error_sq(signals) -> np.ndarray:

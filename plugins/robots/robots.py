@@ -25,7 +25,7 @@ from legforge.plugins.robots.quadruped import (
 )
 
 # ANYmal C drive seen at the knee (gear 8.0): 80 N m effort, 120 N m saturation,
-# 7.5 rad/s (URDF, IsaacLab DCMotor). Motor side = joint side / 8.0 (DESIGN.md).
+# 7.5 rad/s (URDF, IsaacLab DCMotor). Motor side = joint side / 8.0 (docs/design.md).
 # Rotor inertia: an assumption, no public source gives it (robots.yaml: null); 1.5e-4
 # kg m^2 puts 0.0096 kg m^2 of reflected inertia on the nominal knee.
 ANYMAL_C_MOTOR = Motor(
@@ -47,7 +47,7 @@ CUSTOM_QUADRUPED = QuadrupedFigures(
     hip_mass_kg=2.781,
     hip_com_m=(0.0567, 0.0174, -0.0005),
     hip_inertia=(0.003296, 0.004938, 0.005833),
-    thigh_length_m=0.35,  # DESIGN.md: 350 mm thigh and shank
+    thigh_length_m=0.35,  # docs/design.md: 350 mm thigh and shank
     thigh_mass_kg=3.071,  # anymal_c thigh incl. KFE drive, at nominal length
     thigh_radius_m=0.04,
     shank_length_m=0.35,
@@ -56,7 +56,7 @@ CUSTOM_QUADRUPED = QuadrupedFigures(
     foot_mass_kg=0.25,
     foot_radius_m=0.03,
     motor=ANYMAL_C_MOTOR,
-    gears={"HAA": 5.6, "HFE": 5.6, "KFE": 8.0},  # DESIGN.md nominal gears
+    gears={"HAA": 5.6, "HFE": 5.6, "KFE": 8.0},  # docs/design.md: nominal gears
     haa_range_rad=(-0.72, 0.49),
     kp_nm_rad=80.0,  # LG_C stiffness
     kd_nms_rad=2.0,  # LG_C damping
