@@ -37,6 +37,8 @@ _API = (
     "report",
     "render",
     "reproduce",
+    "paper_comparison",
+    "sensitivity",
 )
 
 

@@ -511,11 +511,15 @@ def paper_comparison(
     *,
     reference: str | Path,
     causes: str | Path | None = None,
+    record: str | Path | None = None,
 ) -> dict:
     """``legforge reproduce DIR --report``: the paper's optimum and gain beside ours for every
     file of ``directory``, from the matrix's folders under ``out`` (legforge.design.comparison);
-    writes ``comparison.json`` and ``comparison.md`` there and returns them (``table``)."""
+    writes ``comparison.json`` and ``comparison.md`` there and returns them (``table``).
+    ``record``: first keep each finished job as a compact record there (its experiment,
+    answer and checks: ``legforge.design.comparison.record``) and compare from those."""
     from legforge.design.comparison import comparison, table
+    from legforge.design.comparison import record as keep
 
     root = Path(out).expanduser()
     if not root.is_dir():
@@ -523,6 +527,9 @@ def paper_comparison(
             f"{given('out', root)}: no such folder; give the folder `legforge reproduce` wrote "
             "its runs/ and maps/ in."
         )
+    if record is not None:  # the compact records first: the comparison is made from them
+        keep(root, Path(record).expanduser())
+        root = Path(record).expanduser()
     result = comparison(
         Path(directory), root, Path(reference).expanduser(), causes and Path(causes)
     )

@@ -2,7 +2,7 @@
 # for 500 more PPO updates (12.8M samples, about 33 minutes on 2 cores) on its terrain mix
 # under the generator it walks with since 2026-12-15 (feet that follow the ground, a swing
 # that lifts with the relief), its robots starting on the curriculum rows that policy had
-# reached (MODELS.md, "custom_quadruped-2d-naive-relief"):
+# reached (docs/notes/models-notebook.md, "custom_quadruped-2d-naive-relief"):
 #   legforge train examples/train_naive_2d_relief.yaml --out ~/legforge-runs/ft-relief/run
 robot:
   type: custom_quadruped

@@ -2,7 +2,7 @@
 # (examples/train_reptile_2d_relief.yaml, then _relief_steps.yaml; its weights are in
 # lab/custom_quadruped-2d-relief/) meta-fine-tuned 17 more outer updates (6.4M samples)
 # with each task's design drawn by prioritised design replay: half the tasks replay the
-# designs it fell on most (MODELS.md, "The 2-D meta-policy under the relief lift"):
+# designs it fell on most (docs/notes/models-notebook.md, "The 2-D meta-policy under the relief lift"):
 #   legforge train examples/train_reptile_2d_relief_replay.yaml \
 #     --out ~/legforge-runs/meta-relief-replay/run
 robot:

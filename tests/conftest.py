@@ -25,11 +25,15 @@ def needs_package(package: str | None):
     return pytest.mark.skipif(absent, reason=f"the optional package {package} is not installed")
 
 
-def example_files(ids=lambda p: p.name):
-    """Every example experiment, as parameters: those of an absent model package skip."""
+PAPER = ROOT / "paper" / "experiments"  # the paper's experiment files
+
+
+def example_files(ids=lambda p: str(p.relative_to(ROOT))):
+    """Every example experiment and the paper's, as parameters: those of an absent model
+    package skip."""
     return [
         pytest.param(p, id=ids(p), marks=needs_package(model_package(p)))
-        for p in sorted(EXAMPLES.rglob("*.yaml"))
+        for p in [*sorted(EXAMPLES.rglob("*.yaml")), *sorted(PAPER.glob("*.yaml"))]
     ]
 
 

@@ -1,6 +1,7 @@
 """Documentation that is tested stays true (after datasette's test_docs)."""
 
 import re
+from pathlib import Path
 
 from legforge.api import hookspecs
 from legforge.api.registry import KINDS
@@ -66,3 +67,20 @@ def test_every_document_the_code_cites_is_in_the_repository():
     }
     missing = sorted(c for c in cited - written if not (ROOT / c).exists())
     assert not missing, missing
+
+
+def test_every_test_file_and_test_the_reliability_and_benchmark_pages_name_exists():
+    """RELIABILITY.md and BENCHMARKS.md say which tests check what: each test file they
+    name is here, and each ``test_...`` function they name is defined in the suite."""
+    defined = {
+        m for p in (ROOT / "tests").rglob("test_*.py")
+        for m in re.findall(r"^def (test_\w+)", p.read_text(), flags=re.M)
+    }  # fmt: skip
+    for page in ("RELIABILITY.md", "BENCHMARKS.md"):
+        text = (ROOT / page).read_text()
+        files = set(re.findall(r"tests/[\w/]+\.py", text))
+        assert files, page
+        missing = sorted(f for f in files if not (ROOT / f).exists())
+        assert not missing, (page, missing)
+        named = set(re.findall(r"`(test_\w+)`", text)) - {Path(f).stem for f in files}
+        assert named <= defined, (page, sorted(named - defined))

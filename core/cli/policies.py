@@ -79,6 +79,8 @@ def _show(c: dict) -> None:
     for i, stage in enumerate(c["lineage"], 1):
         samples = f" ({stage['samples'] / 1e6:.2f}M samples)" if stage.get("samples") else ""
         say(f"  {i}. {stage['command']}{samples}")
+    if c.get("logs"):
+        say(f"  run folders and logs: {c['logs']}")
     if c.get("figures"):
         say("figures:")
         for f in c["figures"]:

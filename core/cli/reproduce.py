@@ -12,7 +12,7 @@ from legforge.cli import app, console, fail
 
 @app.command()
 def reproduce(
-    directory: Path = typer.Argument(..., help="A folder of experiment files (examples/paper)."),
+    directory: Path = typer.Argument(..., help="A folder of experiment files (paper/experiments)."),
     out: Path = typer.Option(
         Path("~/legforge-runs/paper"), help="Where the matrix's folders and table go."
     ),
@@ -39,6 +39,12 @@ def reproduce(
         help="Run nothing: the paper's tables beside ours, one row per file, from the folders "
         "under --out (comparison.md, comparison.json).",
     ),
+    record: Path = typer.Option(
+        None,
+        help="With --report: first keep each finished job under --out as a compact record "
+        "here (experiment, answer, checks; no evaluations, logs or checkpoints) and compare "
+        "from the records.",
+    ),
     reference: Path = typer.Option(
         Path("paper/paper-results.yaml"),
         help="With --report: the paper's results (its Tables I-III); causes.yaml beside it "
@@ -50,7 +56,7 @@ def reproduce(
     from legforge import workflows
 
     if report:
-        return _report(directory, out, reference)
+        return _report(directory, out, reference, record)
     try:
         result = workflows.reproduce(
             directory, out, budget=budget, seeds=seeds, grid=grid, only=only, maps=maps,
@@ -71,12 +77,12 @@ def _progress(i: int, total: int, job, done: bool) -> None:
     console.print(f"[{i + 1}/{total}] {job.kind} {job.name}: {state}", highlight=False)
 
 
-def _report(directory: Path, out: Path, reference: Path) -> None:
+def _report(directory: Path, out: Path, reference: Path, record: Path | None) -> None:
     """``--report``: the paper's tables beside ours, printed and written under ``out``."""
     from legforge import workflows
 
     try:
-        result = workflows.paper_comparison(directory, out, reference=reference)
+        result = workflows.paper_comparison(directory, out, reference=reference, record=record)
     except UserError as exc:
         fail(exc)
     console.print(result["table"], highlight=False)

@@ -203,6 +203,44 @@ def _counts(rows: list[dict]) -> dict:
     }
 
 
+RECORD_FILES = (
+    "config.yaml", "experiment.yaml", "summary.json", "nominal.json", "verify.json",
+    "wall.json", "costmap.json", "sensitivity.json",
+)  # fmt: skip
+"""What a finished job keeps in its compact record: its experiment, its answer and its
+checks, never its evaluations, logs, plots or checkpoints."""
+
+
+def record(out: Path, dest: Path) -> list[str]:
+    """Each finished job under ``out`` (``runs/*``, ``maps/*``) as a compact record under
+    ``dest``: ``RECORD_FILES`` and the pair checks (``verify-*-against-*.json``); a run's
+    summary gains its best's fall share (``falls``) where it was made before the fall
+    gate, counted from its evaluations. Returns the records written."""
+    import shutil
+
+    written = []
+    for folder in sorted([*Path(out).glob("runs/*"), *Path(out).glob("maps/*")]):
+        done = (folder / "summary.json").exists() or (folder / "costmap.json").exists()
+        if not folder.is_dir() or not done or folder.name.endswith("-mean"):
+            continue
+        target = Path(dest) / folder.relative_to(out)
+        target.mkdir(parents=True, exist_ok=True)
+        names = [n for n in RECORD_FILES if (folder / n).exists()]
+        for name in names + [p.name for p in folder.glob("verify-*-against-*.json")]:
+            shutil.copy2(folder / name, target / name)
+        run = RunFolder(folder)
+        summary = run.read_json("summary.json", derived=True)
+        if summary is not None and "falls" not in summary:
+            summary["falls"] = {
+                "best": _best_fall_rate(run, summary),
+                "counted": "from evaluations.jsonl, made before the fall gate: each "
+                "environment's rollout one episode, and one more per fall",
+            }
+            RunFolder(target).write_json("summary.json", summary)
+        written.append(str(target))
+    return written
+
+
 def _design(values: list[float]) -> str:
     return "(" + ", ".join(f"{v:.2f}" for v in values) + ")"
 

@@ -1,4 +1,4 @@
-"""``legforge reproduce DIR``: a folder of experiment files (the paper's, examples/paper)
+"""``legforge reproduce DIR``: a folder of experiment files (the paper's, paper/experiments)
 run to the end, in pieces.
 
 Two kinds of job, each with its own folder under ``out``:

@@ -37,6 +37,11 @@ class Card(BaseModel):
         "names its own, so that one is taken on each terrain.",
     )
     lineage: list[Stage] = Field(description="The stages that made it, first to last.")
+    logs: str | None = Field(
+        None,
+        description="Where the lineage's run folders and training logs were kept, as a path "
+        "at a commit (`git show COMMIT:PATH`); the lineage's commands make them again.",
+    )
     figures: list[Figure] = Field(default_factory=list, description="Measured figures.")
 
 

@@ -33,3 +33,4 @@ figures:
 - what: mid hills, 3 x 3 grid, 4 seeds of 32 episodes, falls after adaptation (mean / worst)
   value: 3.5% / 7.0% (anymal_b 2.7% / 6.2%)
   command: legforge compare examples/compare_anymal_b.yaml --terrain hills:mid --seeds 4
+logs: lab/anymal_b-relief at commit 2ce3eb8 (its README, now in docs/notes/lineage/, lists the files)

@@ -1,6 +1,6 @@
 role: meta
 summary: 'The Reptile meta-policy over ANYmal B''s thigh and shank scale on flat ground, hills and
-  steps (the Vitruvio comparison, examples/paper/anymal_b_*): the first Reptile stage fine-tuned in two
+  steps (the Vitruvio comparison, paper/experiments/anymal_b_*): the first Reptile stage fine-tuned in two
   Reptile stages under the relief lift (feet that follow the ground, a swing that lifts with the relief),
   the mean of both stages'' late outer updates.'
 twin: anymal_b-naive
@@ -54,3 +54,4 @@ figures:
 - what: hard steps, nominal design, 100 episodes, falls after adaptation
   value: 89% (the first Reptile stage 98%)
   command: legforge evaluate --policy anymal_b --terrain steps:hard --episodes 100 --adapt 5 --json
+logs: lab/anymal_b-relief at commit 2ce3eb8 (its README, now in docs/notes/lineage/, lists the files)

@@ -30,3 +30,4 @@ figures:
   value: 11% / 74%
   command: legforge evaluate --policy custom_quadruped-2d-naive-relief --terrain hills:hard --episodes
     100 --json
+logs: lab/custom_quadruped-2d-relief at commit 2ce3eb8 (its README, now in docs/notes/lineage/, lists the files)

@@ -53,3 +53,4 @@ figures:
   value: ahead by the mean at 7 of 9 (beyond the interval at 3), behind beyond the interval at (0.6,
     0.6); falls up to 7.8%
   command: legforge compare examples/compare_2d_relief.yaml --seeds 4
+logs: lab/custom_quadruped-2d-relief at commit 2ce3eb8 (its README, now in docs/notes/lineage/, lists the files)

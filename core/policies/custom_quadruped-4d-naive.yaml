@@ -30,3 +30,4 @@ figures:
 - what: mid steps, nominal design, 400 episodes, falls
   value: '10.8% (custom_quadruped-4d: 3.0% on the same seeds)'
   command: legforge evaluate --policy custom_quadruped-4d-naive --terrain steps:mid --episodes 400 --json
+logs: lab/custom_quadruped-4d-naive-relief at commit 2ce3eb8 (its README, now in docs/notes/lineage/, lists the files)

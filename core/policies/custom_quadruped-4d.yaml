@@ -49,3 +49,4 @@ figures:
 - what: mid hills, nominal design, 200 episodes, falls
   value: 0.0%
   command: legforge evaluate --policy custom_quadruped-4d --terrain hills:mid --episodes 200 --json
+logs: lab/custom_quadruped-4d-relief at commit 2ce3eb8 (its README, now in docs/notes/lineage/, lists the files)

@@ -18,3 +18,4 @@ figures:
 - what: flat ground, 3 x 3 grid, 2 seeds of 32 episodes, falls after adaptation per design
   value: 0-67% (67% at (1.4, 0.6), 14% at (1.4, 1.0), 11% at (0.6, 1.4), 0-6% elsewhere)
   command: legforge compare examples/go1/compare.yaml
+logs: lab/go1-naive at commit 2ce3eb8 (its README, now in docs/notes/lineage/, lists the files)

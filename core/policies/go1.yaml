@@ -26,3 +26,4 @@ figures:
   value: ahead beyond the interval at 1 of 9 designs (the nominal), behind beyond it at 1 (1.0,
     0.6), behind by the mean at 6; falls more at 7
   command: legforge compare examples/go1/compare.yaml
+logs: lab/go1-reptile at commit 2ce3eb8 (its README, now in docs/notes/lineage/, lists the files)

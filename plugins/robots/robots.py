@@ -140,7 +140,7 @@ class QuadrupedConfig(PluginConfig):
         description="Physics step, s; the 20 ms control step is simulated in 0.02 / "
         "physics_step_s steps, so it must divide 0.02 (0.005, 0.0025, 0.002, 0.001, ...). "
         "A finer step is slower and resolves the torques of short, light legs better "
-        "(REPRODUCTION.md, 'Does the 5 ms physics step resolve the costs?').",
+        "(docs/notes/reproduction-notebook.md, 'Does the 5 ms physics step resolve the costs?').",
     )
 
     @field_validator("physics_step_s")

@@ -1,14 +1,15 @@
 """Meta-training's tasks with their episodes under way (``task_episodes: continue``).
 
 A task that resets its robots onto its design trains on the first ``inner_steps x
-steps_per_env`` control steps of an episode alone (5 x 50 at 50 Hz: 5 s), while the scoring
-walks 20 s; the meta-policies trained so lost, stage by stage, the long-episode stability
-of their naive start (MODELS.md, "Why the meta-policies fall more than their twins"). Here
-each of the ``meta_batch`` task slots keeps its design for ``redraw_every`` outer updates
-and its robots' episodes go on from one outer update to the next (the environments' whole
-state, ``env.state_dict()``, kept per slot): over a design's life the inner updates see
-every part of the episode, as the scoring does. The slots' ages start staggered, so that
-each outer update brings about ``meta_batch / redraw_every`` new designs.
+steps_per_env`` control steps of an episode alone (5 x 50 at 50 Hz: 5 s), while the
+scoring walks 20 s; the meta-policies trained so lost, stage by stage, the long-episode
+stability of their naive start (docs/notes/models-notebook.md, "Why the meta-policies
+fall more than their twins"). Here each of the ``meta_batch`` task slots keeps its design
+for ``redraw_every`` outer updates and its robots' episodes go on from one outer update
+to the next (the environments' whole state, ``env.state_dict()``, kept per slot): over a
+design's life the inner updates see every part of the episode, as the scoring does. The
+slots' ages start staggered, so that each outer update brings about ``meta_batch /
+redraw_every`` new designs.
 """
 
 from __future__ import annotations

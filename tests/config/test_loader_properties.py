@@ -14,12 +14,12 @@ from legforge.api.errors import ExperimentError
 from legforge.config.loader import load_experiment
 from legforge.config.schema import ExperimentBase
 
-from ..conftest import EXAMPLES
+from ..conftest import EXAMPLES, ROOT
 
 SOURCES = [
     EXAMPLES / "quickstart.yaml",
     EXAMPLES / "train_reptile_2d.yaml",
-    EXAMPLES / "paper" / "4d_C_v_hills_mid.yaml",
+    ROOT / "paper" / "experiments" / "4d_C_v_hills_mid.yaml",
 ]
 PARSED = [yaml.safe_load(p.read_text()) for p in SOURCES]
 TEXTS = [p.read_text() for p in SOURCES]

@@ -7,10 +7,11 @@ import yaml
 
 from legforge.design.comparison import agreement, comparison, table
 
-from ..conftest import EXAMPLES, ROOT, run_cli
+from ..conftest import ROOT, run_cli
 
 REFERENCE = ROOT / "paper" / "paper-results.yaml"
-RECORDS = ROOT / "lab" / "paper"  # the matrix's finished runs and maps, as recorded
+RECORDS = ROOT / "paper" / "results"  # the matrix's finished runs and maps, as recorded
+EXPERIMENTS = ROOT / "paper" / "experiments"
 START, END = "<!-- comparison: start -->", "<!-- comparison: end -->"
 
 
@@ -24,10 +25,11 @@ def test_reproduction_opens_with_the_table_the_command_writes():
     text = (ROOT / "REPRODUCTION.md").read_text()
     assert START in text and END in text, "REPRODUCTION.md lost its generated comparison"
     written = text.split(START, 1)[1].split(END, 1)[0].strip()
-    now = table(comparison(EXAMPLES / "paper", RECORDS, REFERENCE)).strip()
+    now = table(comparison(EXPERIMENTS, RECORDS, REFERENCE)).strip()
     assert written == now, (
-        "REPRODUCTION.md's comparison differs from what `legforge reproduce examples/paper "
-        "--report --out lab/paper` writes: paste lab/paper/comparison.md between its markers"
+        "REPRODUCTION.md's comparison differs from what `legforge reproduce paper/experiments "
+        "--report --out paper/results` writes: paste paper/results/comparison.md between its "
+        "markers"
     )
     assert text.split("\n## ")[1].startswith("The paper beside ours")  # it opens the file
 
@@ -35,7 +37,7 @@ def test_reproduction_opens_with_the_table_the_command_writes():
 def test_a_row_comes_from_the_search_its_verdict_and_its_falls(tmp_path):
     (tmp_path / "paper").mkdir()
     for f in ("2d_C_v_flat.yaml", "anymal_b_torque.yaml"):
-        (tmp_path / "paper" / f).write_text((EXAMPLES / "paper" / f).read_text())
+        (tmp_path / "paper" / f).write_text((EXPERIMENTS / f).read_text())
     run = tmp_path / "out" / "runs" / "2d_C_v_flat"
     run.mkdir(parents=True)
     names = ["thigh_length_scale", "shank_length_scale"]
@@ -66,7 +68,7 @@ def test_a_row_comes_from_the_search_its_verdict_and_its_falls(tmp_path):
 
 def test_a_missing_reference_is_named(tmp_path):
     r = run_cli(
-        "reproduce", EXAMPLES / "paper", "--report", "--out", tmp_path,
+        "reproduce", EXPERIMENTS, "--report", "--out", tmp_path,
         "--reference", tmp_path / "nope.yaml",
     )  # fmt: skip
     assert r.returncode == 2 and "nope.yaml" in r.stderr and "cannot be read" in r.stderr

@@ -17,7 +17,7 @@ from legforge.learn.training import TrainingRun, fit_inputs, open_run, train
 from legforge.sim.builders import model_factory
 from legforge.sim.env import BatchEnv
 
-from ..conftest import EXAMPLES, example_files, run_cli
+from ..conftest import example_files, run_cli
 
 TINY = {
     "robot": {
@@ -390,7 +390,7 @@ def test_shipped_policy_loads_by_name():
     assert r.returncode == 2 and shipped in r.stderr
 
 
-@pytest.mark.parametrize("path", example_files(lambda p: str(p.relative_to(EXAMPLES))))
+@pytest.mark.parametrize("path", example_files())
 def test_every_policy_an_example_names_ships_and_fits_it(path):
     """An example's policies are shipped (a training may start from an earlier stage's run
     folder, its lineage); those it scores with fit it and none of its keys contradicts them
