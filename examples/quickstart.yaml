@@ -3,7 +3,7 @@
 # samples it scored designs better than the naive policy: MODELS.md, examples/compare_2d.yaml).
 # A small protocol (4 generations of 8 designs, U = 3 adaptation updates of 40 steps on
 # 64 environments, 150 scoring steps) so that it finishes in a few minutes on 2 cores;
-# the paper's protocol is in examples/paper/.
+# the paper's protocol is in paper/experiments/.
 # Run: legforge run examples/quickstart.yaml
 robot:
   type: custom_quadruped

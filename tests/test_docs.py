@@ -58,7 +58,7 @@ def test_the_experiment_file_reference_is_the_schemas():
 def test_every_document_the_code_cites_is_in_the_repository():
     """A docstring or comment that names a Markdown document names one that is here (the
     files a run writes, such as comparison.md, aside)."""
-    written = {"comparison.md", "reproduce.md"}
+    written = {"comparison.md", "reproduce.md", "sensitivity.md"}
     cited = {
         m
         for folder in ("core", "plugins")

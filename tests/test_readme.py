@@ -4,6 +4,7 @@ Each shown block is compared with a fresh run after normalising what depends on 
 machine: elapsed times and ETAs, the run folder's path, line wrapping.
 """
 
+import json
 import os
 import re
 import warnings
@@ -61,6 +62,7 @@ def test_readme_quickstart_output_is_what_the_quickstart_prints(tmp_path):
     wide = {**os.environ, "COLUMNS": "400"}  # no wrapping inside the (long) temporary path
     r = run_cli("run", EXAMPLES / "quickstart.yaml", "--out", out, env=wide, timeout=900)
     assert r.returncode == 0, r.stderr
+    _quickstart_sensitivity(out)
     shown = block_after("Its real output")
     got, want = normalise(r.stdout, str(out)), normalise(shown, "/root/legforge-runs/quickstart")
     if got == want:
@@ -79,6 +81,20 @@ def test_readme_quickstart_output_is_what_the_quickstart_prints(tmp_path):
         f"{nominal0}), within the tolerance a different numeric path was measured to cause",
         stacklevel=1,
     )
+
+
+def _quickstart_sensitivity(run) -> None:
+    """The quickstart's answer under two changed assumptions (small: no adaptation, two
+    seeds): each reaches the simulation, and the table says what became of the answer."""
+    r = run_cli(
+        "sensitivity", run, "--no-standard", "--vary", "robot.motor_speed_scale=0.5",
+        "--vary", "design.mass_exponent=2", "--updates", "0", "--seeds", "2",
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    rows = json.loads((run / "sensitivity.json").read_text())["assumptions"]
+    assert [a["label"] for a in rows][0] == "as run" and len(rows) == 3
+    assert len({round(a["best_mean"], 6) for a in rows}) == 3  # every assumption applied
+    assert "changed assumptions lose the answer" in " ".join(r.stdout.split())
 
 
 def test_readme_validate_error_is_what_validate_prints(tmp_path):

@@ -278,8 +278,29 @@ def sensitivity(
             progress(i + 1, len(plan), record)
     result = _summarise(subj, records)
     out_folder.write_json("sensitivity.json", result)
+    (out / "sensitivity.md").write_text(markdown(result))
     result["chart"] = str(tornado(result, out / "sensitivity.png"))
     return result
+
+
+def markdown(result: dict) -> str:
+    """The sensitivity as a Markdown table: per assumption the best's gain over nominal,
+    whether it holds, and where each objective's optimum goes."""
+    names = list(result["assumptions"][0].get("objectives") or {})
+    head = ["assumption", "best vs nominal", "holds", *(f"{n} optimum (gain)" for n in names)]
+    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    for r in result["assumptions"]:
+        imp = r["improvement_percent"]
+        gain = f"{imp['mean']:.1f}%" + (
+            f" [{imp['low']:.1f}, {imp['high']:.1f}]" if imp.get("low") == imp.get("low") else ""
+        )
+        holds = "yes" if r.get("holds") else ("no walk" if r.get("walks") is False else "no")
+        cells = [
+            "(" + ", ".join(f"{v:.2f}" for v in o["optimum"]) + f") {o['improvement_percent']:.1f}%"
+            for o in (r["objectives"][n] for n in names)
+        ]
+        lines.append("| " + " | ".join([r["label"], gain, holds, *cells]) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def _identity(subj: Subject) -> dict:

@@ -103,7 +103,7 @@ def test_a_map_scores_what_its_terrains_files_ask_for(tmp_path):
     """ANYmal B's map scores torque, power and mcot (the Vitruvio comparison's objectives),
     and a map run with --only scores every objective of its terrain's files, not only the
     chosen file's."""
-    for job in plan(ROOT / "examples" / "paper", only="anymal_b_torque", runs=False):
+    for job in plan(ROOT / "paper" / "experiments", only="anymal_b_torque", runs=False):
         assert job.name.startswith("anymal_b-flat-seed")
         assert job.objectives == ("mcot", "torque", "power")
     files = {"a_power": ("power", "flat"), "b_C_v": ("C_v", "flat"), "c_mcot": ("mcot", "steps")}
