@@ -8,10 +8,10 @@
 
 2d_C_v_flat:
   cause: >-
-    not found: the short thigh is the model's, not the policy's (own controllers 20.6% [19.3,
-    22.0]); kept at 1 ms (10.4% [7.8, 13.1]); the gain is in the transients after a command, the
-    steady error alike (0.08-0.10 m/s)
-  where: "notebook, 'Flat ground, 2-D, the 9 x 9 cost map'"
+    not found: the short thigh is the model's (own controllers 20.6% [19.3, 22.0]) and no
+    standard assumption lengthens it (motors, rotor inertia, link mass, friction, commands, 1 ms:
+    optimum (0.7, 0.9) or (0.8, 1.0)); left: gains and the generator's scaling with length
+  where: "REPRODUCTION.md, 'Which assumption decides the answer'"
 2d_C_v_hills_easy:
   cause: "the flat answer's cell (0.7, 0.9), walked (10 falls in 48,600 robots): as flat C_v, not found"
   where: "notebook, 'Easy hills, 2-D'"
@@ -36,9 +36,10 @@
   where: "notebook, 'Hard steps, 2-D'"
 2d_C_tau_flat:
   cause: >-
-    the long shank is the meta-policy's: with own controllers the short corner (0.6, 0.6) is
-    1.7% [-0.9, 4.4] below (0.6, 1.0), not established; the thigh sits on the box's bound
-  where: "notebook, 'Flat ground, 2-D, the 9 x 9 cost map'"
+    the shank follows the 5 ms step and the inertia assumptions: at 1 ms, or with twice the
+    rotor inertia, the C_tau optimum is (0.6, 0.8); with own controllers the short corner ties
+    (0.6, 0.6) against (0.6, 1.0), 1.7% [-0.9, 4.4]
+  where: "REPRODUCTION.md, 'Which assumption decides the answer'"
 2d_C_tau_hills_easy:
   cause: "the flat answer's cell (0.6, 1.0); the flat shank's cause (the meta-policy's) not checked here"
   where: "notebook, 'Easy hills, 2-D'"
