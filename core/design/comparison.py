@@ -15,6 +15,7 @@ paper's (0.1 in link scale; 0.56 in hip gear, 0.8 in knee gear).
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -106,15 +107,34 @@ def agreement(ours: list[float], theirs: list[float], nominal: list[float]) -> d
     return {"side": side, "near": near}
 
 
+def job_files(path: Path) -> dict | None:
+    """A finished job's results as ``{file name: contents}``: from its compact record
+    ``PATH.json`` (``record``), else from its run folder ``PATH`` (JSON files parsed); None
+    where neither holds a summary or a cost map."""
+    if path.with_suffix(".json").is_file():
+        return json.loads(path.with_suffix(".json").read_text())["files"]
+    if not path.is_dir():
+        return None
+    folder = RunFolder(path)
+    names = [n for n in KEPT_JSON if (path / n).exists()]
+    files = {n: folder.read_json(n, derived=True) for n in [*names, *_pairs(path)]}
+    files = {n: f for n, f in files.items() if f is not None}
+    return files if ("summary.json" in files or "costmap.json" in files) else None
+
+
+def _pairs(path: Path) -> list[str]:
+    return sorted(p.name for p in path.glob("verify-*-against-*.json"))
+
+
 def _searched(stem: str, out: Path) -> dict | None:
     """The experiment's optimisation (as the file has it, else its ``--quick`` search)."""
     for name in (stem, f"{stem}-quick"):
-        folder = RunFolder(out / "runs" / name)
-        summary = folder.read_json("summary.json", derived=True)
+        files = job_files(out / "runs" / name) or {}
+        summary = files.get("summary.json")
         if summary is None:
             continue
         v = summary.get("verdict") or {}
-        check = folder.read_json("verify.json", derived=True)
+        check = files.get("verify.json")
         return {
             "source": f"runs/{name}",
             "design": [summary["best_design"][n] for n in summary["names"]],
@@ -122,23 +142,20 @@ def _searched(stem: str, out: Path) -> dict | None:
             "established": v.get("established"),
             "walks": v.get("walks"),
             "own_controller": _interval(check and check["improvement_percent"]),
-            "fall_rate": _best_fall_rate(folder, summary),
+            "fall_rate": (summary.get("falls") or {}).get("best"),
         }
     return None
 
 
-def _best_fall_rate(folder: RunFolder, summary: dict) -> float | None:
+def _best_fall_rate(path: Path, summary: dict) -> float | None:
     """The share of the best design's scoring episodes (the search's seed) that ended in a
-    fall; a record made before episodes were counted has one per environment and one more
-    per fall."""
-    falls = summary.get("falls") or {}
-    if falls.get("best") is not None:
-        return falls["best"]
-    path = folder.path / "evaluations.jsonl"
-    if not path.exists():
+    fall, for a run made before the fall gate counted episodes: from its evaluations, one
+    episode per environment and one more per fall."""
+    evaluations = path / "evaluations.jsonl"
+    if not evaluations.exists():
         return None
     best = [summary["best_design"][n] for n in summary["names"]]
-    for line in folder.read_lines(path):
+    for line in RunFolder(path).read_lines(evaluations):
         if np.allclose(line["design"], best) and line.get("metrics"):
             m, envs = line["metrics"], summary["protocol"]["num_envs"]
             return m["falls"] / m.get("episodes", envs + m["falls"])
@@ -150,15 +167,14 @@ def _mapped(exp, out: Path) -> dict | None:
     if len(exp.design_names) != 2:
         return None
     key, name = map_key(exp), exp.objective_names[0]
-    folders = [
-        RunFolder(p.parent) for p in sorted((out / "maps").glob(f"{key}-seed*/costmap.json"))
-    ]
-    maps = [f.read_json("costmap.json", derived=True) for f in folders]
+    seeds = sorted({p.name.removesuffix(".json") for p in (out / "maps").glob(f"{key}-seed*")})
+    jobs = [f for f in (job_files(out / "maps" / s) for s in seeds) if f and "costmap.json" in f]
+    maps = [f["costmap.json"] for f in jobs]
     if not maps or name not in maps[0]["objectives"]:
         return None
     o = map_optima(maps)[name]
     pair = pair_file(name, o["optimum"], o["nominal"])
-    check = next((c for c in (f.read_json(pair, derived=True) for f in folders) if c), None)
+    check = next((f[pair] for f in jobs if pair in f), None)
     rates = [_cell(m, "fall_rates", o["optimum"]) for m in maps]
     gate = exp.evaluation.max_fall_rate
     nx, ny = (len(a) for a in maps[0]["axes"])
@@ -203,40 +219,34 @@ def _counts(rows: list[dict]) -> dict:
     }
 
 
-RECORD_FILES = (
-    "config.yaml", "experiment.yaml", "summary.json", "nominal.json", "verify.json",
-    "wall.json", "costmap.json", "sensitivity.json",
-)  # fmt: skip
-"""What a finished job keeps in its compact record: its experiment, its answer and its
-checks, never its evaluations, logs, plots or checkpoints."""
+KEPT_JSON = ("summary.json", "verify.json", "wall.json", "costmap.json")
+"""What a finished job's compact record keeps beside its experiment (config.yaml) and its
+pair checks (``verify-*-against-*.json``): its answer and its checks, never its
+evaluations, logs, plots or checkpoints."""
 
 
 def record(out: Path, dest: Path) -> list[str]:
-    """Each finished job under ``out`` (``runs/*``, ``maps/*``) as a compact record under
-    ``dest``: ``RECORD_FILES`` and the pair checks (``verify-*-against-*.json``); a run's
-    summary gains its best's fall share (``falls``) where it was made before the fall
-    gate, counted from its evaluations. Returns the records written."""
-    import shutil
-
+    """Each finished job under ``out`` (``runs/*``, ``maps/*``) as one compact record file
+    ``dest/<runs|maps>/<job>.json``: its experiment as simulated (``config.yaml``, as text)
+    and ``KEPT_JSON`` and pair checks, parsed; a run made before the fall gate gains its
+    best's fall share (``falls``), counted from its evaluations. Returns the records."""
     written = []
-    for folder in sorted([*Path(out).glob("runs/*"), *Path(out).glob("maps/*")]):
-        done = (folder / "summary.json").exists() or (folder / "costmap.json").exists()
-        if not folder.is_dir() or not done or folder.name.endswith("-mean"):
+    for path in sorted([*Path(out).glob("runs/*"), *Path(out).glob("maps/*")]):
+        files = job_files(path) if path.is_dir() and not path.name.endswith("-mean") else None
+        if files is None:
             continue
-        target = Path(dest) / folder.relative_to(out)
-        target.mkdir(parents=True, exist_ok=True)
-        names = [n for n in RECORD_FILES if (folder / n).exists()]
-        for name in names + [p.name for p in folder.glob("verify-*-against-*.json")]:
-            shutil.copy2(folder / name, target / name)
-        run = RunFolder(folder)
-        summary = run.read_json("summary.json", derived=True)
+        summary = files.get("summary.json")
         if summary is not None and "falls" not in summary:
             summary["falls"] = {
-                "best": _best_fall_rate(run, summary),
+                "best": _best_fall_rate(path, summary),
                 "counted": "from evaluations.jsonl, made before the fall gate: each "
                 "environment's rollout one episode, and one more per fall",
             }
-            RunFolder(target).write_json("summary.json", summary)
+        config = path / "config.yaml"
+        text = {"config.yaml": config.read_text()} if config.exists() else {}
+        target = Path(dest) / path.relative_to(out).with_suffix(".json")
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_text(json.dumps({"record_of": path.name, "files": {**text, **files}}) + "\n")
         written.append(str(target))
     return written
 

@@ -1,11 +1,12 @@
 """The figures REPRODUCTION.md reads off finished jobs, printed (seconds, no simulation).
 
-    python paper/scripts/figures.py map paper/results/maps/custom_quadruped-steps-hard-seed*
-    python paper/scripts/figures.py run paper/results/runs/4d_C_tau_flat-quick
-    python paper/scripts/figures.py floor paper/results/maps/custom_quadruped-steps-hard-seed*
+    python paper/scripts/figures.py map ~/legforge-runs/paper/maps/custom_quadruped-steps-hard-seed*
+    python paper/scripts/figures.py run ~/legforge-runs/paper/runs/4d_C_tau_flat-quick
+    python paper/scripts/figures.py floor \
+        ~/legforge-runs/paper/maps/custom_quadruped-steps-hard-seed*
     python paper/scripts/figures.py adaptation \
-        paper/results/maps/custom_quadruped-steps-hard-seed* \
-        paper/results/maps/custom_quadruped-steps-hard-unadapted-seed*
+        ~/legforge-runs/paper/maps/custom_quadruped-steps-hard-seed* \
+        ~/legforge-runs/paper/maps/custom_quadruped-steps-hard-unadapted-seed*
 
 map: per objective the three cheapest cells of the seeds' mean map, the nominal cell, the
 cell (1.4, 1.4), the seed-to-seed rank correlation (two seeds or more); then the falls per

@@ -4,7 +4,7 @@ For every cell of the map: the joint torques that hold the nominal stance (each 
 carrying a quarter of the weight), the standing height and the mass, and the rank
 correlation of each with the map's mean cost over its seeds. Run from the repository:
 
-    python paper/scripts/stance_physics.py paper/results/maps/custom_quadruped-flat-seed*
+    python paper/scripts/stance_physics.py ~/legforge-runs/paper/maps/custom_quadruped-flat-seed*
 """
 
 import json

@@ -5,7 +5,7 @@ import json
 
 import yaml
 
-from legforge.design.comparison import agreement, comparison, table
+from legforge.design.comparison import agreement, comparison, record, table
 
 from ..conftest import ROOT, run_cli
 
@@ -61,6 +61,10 @@ def test_a_row_comes_from_the_search_its_verdict_and_its_falls(tmp_path):
     assert result["counts"] == {
         "compared": 1, "side": 1, "near": 1, "without_paper": 1, "not_run": 1
     }  # fmt: skip
+    # its compact record (one file, no run outputs) gives the same rows
+    (written,) = record(tmp_path / "out", tmp_path / "records")
+    assert written.endswith("runs/2d_C_v_flat.json")
+    assert comparison(tmp_path / "paper", tmp_path / "records", REFERENCE, causes) == result
     text = table(result)
     assert "25% **does not walk**" in text and "the policy does not walk here" in text
     assert "measured X (here)" in text

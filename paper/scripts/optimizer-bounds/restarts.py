@@ -2,7 +2,7 @@
 nevergrad rebuilt pycma's state, a restart from the nominal design with the initial step
 (nevergrad does so when pycma's ``stop()`` is true), and why pycma stopped.
 
-    python paper/scripts/optimizer-bounds/restarts.py paper/results/runs/*-quick
+    python paper/scripts/optimizer-bounds/restarts.py ~/legforge-runs/paper/runs/*-quick
 """
 
 import collections
