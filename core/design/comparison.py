@@ -22,7 +22,7 @@ import numpy as np
 import yaml
 
 from legforge.api.errors import UserError, given
-from legforge.design.reproduce import _experiments, map_key, map_optima, terrain_key
+from legforge.design.reproduce import _experiments, _pct, map_key, map_optima, terrain_key
 from legforge.design.verdict import pair_file
 from legforge.runs.folder import RunFolder
 
@@ -253,14 +253,6 @@ def record(out: Path, dest: Path) -> list[str]:
 
 def _design(values: list[float]) -> str:
     return "(" + ", ".join(f"{v:.2f}" for v in values) + ")"
-
-
-def _pct(v: dict | None) -> str:
-    if not v:
-        return "-"
-    if v.get("low") is None or np.isnan(v["low"]):
-        return f"{v['mean']:.1f}%"
-    return f"{v['mean']:.1f}% [{v['low']:.1f}, {v['high']:.1f}]"
 
 
 def _marks(flags: list[bool]) -> str:
