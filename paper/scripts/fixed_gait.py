@@ -22,21 +22,24 @@ def maps(folder: Path, stem: str) -> list[dict]:
 
 def main() -> None:
     print(
-        "| robot, objective | learned: map optimum, gain | fixed gait: map optimum, gain | walks |"
+        "| robot, objective | learned: map optimum, gain | fixed gait: map optimum, gain "
+        "| walks | nominal cost, fixed / learned | fixed gait's falls at nominal |"
     )
-    print("| --- | --- | --- | --- |")
+    print("| --- | --- | --- | --- | ---: | ---: |")
     for stem in ("custom_quadruped-flat", "anymal_b-flat"):
         fixed, learned = maps(RESULTS / "fixed-gait", stem), maps(RESULTS / "maps", stem)
         f, lo = map_optima(fixed), map_optima(learned)
         rates = np.array([m["fall_rates"] for m in fixed], float)
         walks = int((rates.max(axis=0) <= fixed[0]["max_fall_rate"]).sum())
+        ix, iy = (len(a) // 2 for a in fixed[0]["axes"])  # the nominal cell of a 9 x 9 map
         for name in f["objectives"]:
             a, b = f[name], lo[name]
             print(
                 f"| {stem}, {name} | ({b['optimum'][0]:.1f}, {b['optimum'][1]:.1f}), "
                 f"{b['improvement_percent']['mean']:.1f}% | ({a['optimum'][0]:.1f}, "
                 f"{a['optimum'][1]:.1f}), {a['improvement_percent']['mean']:.1f}% | "
-                f"{walks} of {rates[0].size} |"
+                f"{walks} of {rates[0].size} | {a['nominal_cost'] / b['nominal_cost']:.1f} | "
+                f"{rates[:, iy, ix].mean():.0%} |"
             )
 
 
